@@ -1,0 +1,183 @@
+"""Built-in cut functions (negative inside).
+
+Each constructor returns a :class:`Shape`: a vectorized callable ``f(x, y)``
+with a bounding box that contains the domain with a small margin.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+
+__all__ = [
+    "Shape",
+    "disk",
+    "ellipse",
+    "rectangle",
+    "polygon",
+    "union",
+    "intersection",
+    "difference",
+    "paper_ellipse",
+    "BUILTIN",
+]
+
+
+@dataclass(frozen=True)
+class Shape:
+    """A cut function with a box: ``shape(x, y) < 0`` inside."""
+
+    f: Callable
+    bbox: tuple[float, float, float, float]
+    name: str = "shape"
+
+    def __call__(self, x, y):
+        return self.f(x, y)
+
+
+def _grow(b, margin):
+    w, h = b[2] - b[0], b[3] - b[1]
+    m = margin * max(w, h)
+    return (b[0] - m, b[1] - m, b[2] + m, b[3] + m)
+
+
+def disk(center=(0.0, 0.0), radius=1.0, margin=0.05) -> Shape:
+    """Disk; f is the signed distance ``|p - c| - r``."""
+    cx, cy, r = float(center[0]), float(center[1]), float(radius)
+
+    def f(x, y):
+        return np.hypot(x - cx, y - cy) - r
+
+    return Shape(f, _grow((cx - r, cy - r, cx + r, cy + r), margin), "disk")
+
+
+def ellipse(center=(0.0, 0.0), a=1.0, b=0.5, angle=0.0, margin=0.05) -> Shape:
+    """Ellipse with semi-axes ``a``, ``b`` rotated by ``angle`` (radians); f = (x/a)^2 + (y/b)^2 - 1."""
+    cx, cy, a, b = float(center[0]), float(center[1]), float(a), float(b)
+    c, s = np.cos(angle), np.sin(angle)
+
+    def f(x, y):
+        dx, dy = x - cx, y - cy
+        u = c * dx + s * dy
+        v = -s * dx + c * dy
+        return (u / a) ** 2 + (v / b) ** 2 - 1.0
+
+    ex = np.sqrt((a * c) ** 2 + (b * s) ** 2)
+    ey = np.sqrt((a * s) ** 2 + (b * c) ** 2)
+    return Shape(f, _grow((cx - ex, cy - ey, cx + ex, cy + ey), margin), "ellipse")
+
+
+def rectangle(lo=(0.0, 0.0), hi=(1.0, 1.0), margin=0.05) -> Shape:
+    """Axis-aligned rectangle; f = max of the four half-plane distances."""
+    x0, y0, x1, y1 = float(lo[0]), float(lo[1]), float(hi[0]), float(hi[1])
+
+    def f(x, y):
+        return np.maximum(np.maximum(x0 - x, x - x1), np.maximum(y0 - y, y - y1))
+
+    return Shape(f, _grow((x0, y0, x1, y1), margin), "rectangle")
+
+
+def polygon(vertices, margin=0.05) -> Shape:
+    """Simple polygon; f is the signed distance to its boundary (negative inside).
+
+    Loops over the polygon's edges (not over points): each pass is vectorized
+    over all query points.
+    """
+    V = np.asarray(vertices, dtype=np.float64)
+    if V.ndim != 2 or V.shape[1] != 2 or V.shape[0] < 3:
+        raise ValueError("polygon needs an array of at least 3 vertices (n, 2)")
+    A = V
+    B = np.roll(V, -1, axis=0)
+
+    def f(x, y):
+        x = np.asarray(x, dtype=np.float64)
+        y = np.asarray(y, dtype=np.float64)
+        d2 = np.full(x.shape, np.inf)
+        inside = np.zeros(x.shape, dtype=bool)
+        for (ax, ay), (bx, by) in zip(A.tolist(), B.tolist()):
+            ex, ey = bx - ax, by - ay
+            wx, wy = x - ax, y - ay
+            t = np.clip((wx * ex + wy * ey) / (ex * ex + ey * ey), 0.0, 1.0)
+            dx, dy = wx - t * ex, wy - t * ey
+            np.minimum(d2, dx * dx + dy * dy, out=d2)
+            crosses = (ay > y) != (by > y)
+            with np.errstate(all="ignore"):
+                xint = ax + (y - ay) * ex / (by - ay)
+            inside ^= crosses & (x < xint)
+        d = np.sqrt(d2)
+        return np.where(inside, -d, d)
+
+    lo, hi = V.min(axis=0), V.max(axis=0)
+    return Shape(f, _grow((lo[0], lo[1], hi[0], hi[1]), margin), "polygon")
+
+
+def _merge_boxes(boxes):
+    b = np.array(boxes)
+    return (b[:, 0].min(), b[:, 1].min(), b[:, 2].max(), b[:, 3].max())
+
+
+def union(*shapes: Shape) -> Shape:
+    """Union: the minimum of the cut functions."""
+
+    def f(x, y):
+        v = shapes[0](x, y)
+        for s in shapes[1:]:
+            v = np.minimum(v, s(x, y))
+        return v
+
+    return Shape(f, _merge_boxes([s.bbox for s in shapes]), "union")
+
+
+def intersection(*shapes: Shape) -> Shape:
+    """Intersection: the maximum of the cut functions."""
+
+    def f(x, y):
+        v = shapes[0](x, y)
+        for s in shapes[1:]:
+            v = np.maximum(v, s(x, y))
+        return v
+
+    return Shape(f, _merge_boxes([s.bbox for s in shapes]), "intersection")
+
+
+def difference(a: Shape, b: Shape) -> Shape:
+    """``a`` minus ``b``: ``max(f_a, -f_b)``."""
+
+    def f(x, y):
+        return np.maximum(a(x, y), -b(x, y))
+
+    return Shape(f, a.bbox, "difference")
+
+
+def paper_ellipse() -> Shape:
+    """The ellipse of the paper's Fig. 1 (semi-axes 1 and 0.6, tilted by 30 degrees)."""
+    return ellipse((0.0, 0.0), 1.0, 0.6, np.pi / 6)
+
+
+def _union_example() -> Shape:
+    return union(disk((-0.4, 0.0), 0.6), disk((0.5, 0.2), 0.45), rectangle((-0.2, -0.7), (0.9, -0.3)))
+
+
+def _polygon_example() -> Shape:
+    star = []
+    for k in range(10):
+        r = 1.0 if k % 2 == 0 else 0.45
+        th = np.pi / 2 + k * np.pi / 5
+        star.append((r * np.cos(th), r * np.sin(th)))
+    return polygon(star)
+
+
+def _annulus() -> Shape:
+    return difference(disk((0.0, 0.0), 1.0), disk((0.15, 0.1), 0.45))
+
+
+#: name -> zero-argument constructor, used by the command line.
+BUILTIN: dict[str, Callable[[], Shape]] = {
+    "ellipse": paper_ellipse,
+    "disk": disk,
+    "union": _union_example,
+    "polygon": _polygon_example,
+    "annulus": _annulus,
+}
