@@ -281,6 +281,7 @@ def mesh(
         warped_points=w.points,
         warped_sign=w.sign,
         warped=w.warped,
+        bbox=box,
         alpha=a,
         h_min=h,
         balance=balance,

@@ -71,7 +71,8 @@ def write(path, points: np.ndarray, triangles: np.ndarray) -> None:
         return
     import meshio
 
-    mesh = meshio.Mesh(points, [("triangle", triangles)])
+    pts3 = np.column_stack([points, np.zeros(points.shape[0])])  # meshio pads anyway, noisily
+    mesh = meshio.Mesh(pts3, [("triangle", np.asarray(triangles, dtype=np.int64))])
     try:
         if ext == ".xdmf":
             meshio.xdmf.write(path, mesh, data_format="XML")

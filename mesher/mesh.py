@@ -59,6 +59,8 @@ class Mesh:
         Vertex signs after warping.
     warped : ndarray of bool (V,)
         Vertices that moved.
+    bbox : tuple of float
+        The box ``(xmin, ymin, xmax, ymax)`` the mesh lies in.
     alpha, h_min, balance, keep_all_zero
         The parameters used.
     """
@@ -81,6 +83,7 @@ class Mesh:
     warped_points: np.ndarray
     warped_sign: np.ndarray
     warped: np.ndarray
+    bbox: tuple
     alpha: float
     h_min: float
     balance: str
