@@ -211,6 +211,10 @@ def mesh(
     pa, pb = bpts[u], bpts[v]
     t = find_roots(evaluate, pa, pb, values[u], values[v])
     cut = pa + t[:, None] * (pb - pa)
+    # f is positive outside the box, so every root is in the box: projecting onto
+    # the box moves a cut point closer to its root (roots on the box's sides).
+    np.clip(cut[:, 0], xmin, xmax, out=cut[:, 0])
+    np.clip(cut[:, 1], ymin, ymax, out=cut[:, 1])
     t4 = time.perf_counter()
 
     w = warp(bpts, sign, edges, t, cut, a)
@@ -281,6 +285,7 @@ def mesh(
         warped_points=w.points,
         warped_sign=w.sign,
         warped=w.warped,
+        warp_target=w.target,
         bbox=box,
         alpha=a,
         h_min=h,

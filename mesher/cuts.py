@@ -62,7 +62,8 @@ class CutFunction:
         if bad.any():
             k = int(np.flatnonzero(bad.ravel())[0])
             raise MeshError(
-                f"{self.name}(x, y) returned {v.ravel()[k]} at ({x.ravel()[k]!r}, {y.ravel()[k]!r}); "
+                f"{self.name}(x, y) returned {float(v.ravel()[k])} at "
+                f"({float(x.ravel()[k])!r}, {float(y.ravel()[k])!r}); "
                 "values must be finite"
             )
         return v

@@ -59,6 +59,8 @@ class Mesh:
         Vertex signs after warping.
     warped : ndarray of bool (V,)
         Vertices that moved.
+    warp_target : ndarray of int64 (V,)
+        Cut edge a warped vertex moved to, ``-1`` for unwarped vertices.
     bbox : tuple of float
         The box ``(xmin, ymin, xmax, ymax)`` the mesh lies in.
     alpha, h_min, balance, keep_all_zero
@@ -83,6 +85,7 @@ class Mesh:
     warped_points: np.ndarray
     warped_sign: np.ndarray
     warped: np.ndarray
+    warp_target: np.ndarray
     bbox: tuple
     alpha: float
     h_min: float

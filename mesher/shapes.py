@@ -90,6 +90,10 @@ def polygon(vertices, margin=0.05) -> Shape:
         raise ValueError("polygon needs an array of at least 3 vertices (n, 2)")
     A = V
     B = np.roll(V, -1, axis=0)
+    keep = (A != B).any(axis=1)  # drop zero-length edges
+    A, B = A[keep], B[keep]
+    if A.shape[0] < 3:
+        raise ValueError("polygon needs at least 3 distinct vertices")
 
     def f(x, y):
         x = np.asarray(x, dtype=np.float64)
@@ -99,8 +103,12 @@ def polygon(vertices, margin=0.05) -> Shape:
         for (ax, ay), (bx, by) in zip(A.tolist(), B.tolist()):
             ex, ey = bx - ax, by - ay
             wx, wy = x - ax, y - ay
-            t = np.clip((wx * ex + wy * ey) / (ex * ex + ey * ey), 0.0, 1.0)
-            dx, dy = wx - t * ex, wy - t * ey
+            den = ex * ex + ey * ey
+            if den > 0:
+                t = np.clip((wx * ex + wy * ey) / den, 0.0, 1.0)
+                dx, dy = wx - t * ex, wy - t * ey
+            else:  # an edge too short to square: its end is as good
+                dx, dy = wx, wy
             np.minimum(d2, dx * dx + dy * dy, out=d2)
             crosses = (ay > y) != (by > y)
             with np.errstate(all="ignore"):

@@ -1,0 +1,47 @@
+"""Shared test configuration.
+
+Hypothesis profiles: ``CI=true`` selects Hypothesis's built-in ``ci`` profile
+(derandomized, no deadline); locally the default profile is used without a
+deadline (meshing times vary with the machine's load).
+"""
+
+from __future__ import annotations
+
+import os
+
+import pytest
+from hypothesis import settings
+
+if not os.environ.get("CI"):
+    settings.register_profile("mesher-dev", deadline=None)
+    settings.load_profile("mesher-dev")
+
+
+class AngleRecord:
+    """Smallest angle seen by the property tests at the paper's alpha (reported at the end)."""
+
+    def __init__(self):
+        self.smallest = None
+        self.where = None
+        self.meshes = 0
+
+    def add(self, angle: float, where: str) -> None:
+        self.meshes += 1
+        if self.smallest is None or angle < self.smallest:
+            self.smallest, self.where = angle, where
+
+
+_RECORD = AngleRecord()
+
+
+@pytest.fixture(scope="session")
+def angle_record() -> AngleRecord:
+    return _RECORD
+
+
+def pytest_terminal_summary(terminalreporter):
+    if _RECORD.smallest is not None:
+        terminalreporter.write_line(
+            f"mesher: smallest angle at alpha=0.309017 over {_RECORD.meshes} meshes: "
+            f"{_RECORD.smallest:.4f} deg ({_RECORD.where})"
+        )
