@@ -1,5 +1,25 @@
-"""Boundary-graded quadtree triangle mesher with warping and stencils."""
+"""Boundary-graded quadtree triangle mesher with warping and stencils.
+
+>>> import mesher
+>>> from mesher import shapes
+>>> s = shapes.disk()
+>>> m = mesher.mesh(s, s.bbox, 0.1)
+"""
+
 from .api import DEFAULT_ALPHA, mesh, mesh_image
+from .configs import configurations
 from .errors import BudgetError, MeshError
 from .mesh import Mesh
-__all__ = ["mesh", "mesh_image", "Mesh", "MeshError", "BudgetError", "DEFAULT_ALPHA"]
+from .quality import quality, triangle_angles
+
+__all__ = [
+    "mesh",
+    "mesh_image",
+    "configurations",
+    "Mesh",
+    "MeshError",
+    "BudgetError",
+    "DEFAULT_ALPHA",
+    "quality",
+    "triangle_angles",
+]

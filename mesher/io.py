@@ -1,7 +1,8 @@
 """Reading and writing meshes.
 
-``.vtu``, ``.msh`` and ``.xdmf`` (and anything else meshio knows) go through
-meshio.  Triangle's ``.node``/``.ele`` pair is written here: meshio 5.3.5 writes
+``.vtu`` and ``.msh`` (and anything else meshio knows) go through meshio;
+``.xdmf`` is written here with inline XML data (meshio's XDMF writer needs h5py)
+and read by :func:`read_xdmf`.  Triangle's ``.node``/``.ele`` pair is written here: meshio 5.3.5 writes
 ``.ele`` for tetrahedra only and silently drops triangles.  Indices in
 ``.node``/``.ele`` files written here start at 1; the reader accepts 0 or 1.
 """
@@ -14,7 +15,7 @@ import numpy as np
 
 from .errors import MeshError
 
-__all__ = ["write", "read", "write_triangle", "read_triangle"]
+__all__ = ["write", "read", "write_triangle", "read_triangle", "write_xdmf", "read_xdmf"]
 
 _TRIANGLE_EXT = (".node", ".ele")
 
@@ -62,6 +63,40 @@ def read_triangle(path) -> tuple[np.ndarray, np.ndarray]:
     return pts, tri.reshape(-1, 3) - base
 
 
+def write_xdmf(path, points: np.ndarray, triangles: np.ndarray) -> None:
+    """XDMF 3 with the data inline (XML), so no HDF5 library is needed."""
+    import io as _stdio
+
+    n, m = points.shape[0], triangles.shape[0]
+    pts, tri = _stdio.StringIO(), _stdio.StringIO()
+    np.savetxt(pts, points, fmt="%.17g")
+    np.savetxt(tri, triangles, fmt="%d")
+    with open(path, "w", encoding="ascii") as fh:
+        fh.write(
+            '<?xml version="1.0"?>\n<Xdmf Version="3.0">\n<Domain>\n<Grid Name="mesh" GridType="Uniform">\n'
+            f'<Topology TopologyType="Triangle" NumberOfElements="{m}">\n'
+            f'<DataItem Dimensions="{m} 3" NumberType="Int" Precision="8" Format="XML">\n'
+            f"{tri.getvalue()}</DataItem>\n</Topology>\n"
+            '<Geometry GeometryType="XY">\n'
+            f'<DataItem Dimensions="{n} 2" NumberType="Float" Precision="8" Format="XML">\n'
+            f"{pts.getvalue()}</DataItem>\n</Geometry>\n</Grid>\n</Domain>\n</Xdmf>\n"
+        )
+
+
+def read_xdmf(path) -> tuple[np.ndarray, np.ndarray]:
+    """Read an XDMF file with inline XML data items (as :func:`write_xdmf` writes)."""
+    import xml.etree.ElementTree as ET
+
+    root = ET.parse(path).getroot()
+    topo = root.find(".//Topology/DataItem")
+    geo = root.find(".//Geometry/DataItem")
+    if topo is None or geo is None or topo.get("Format", "XML") != "XML":
+        raise MeshError(f"{os.fspath(path)!r}: only XDMF files with inline XML data are read here")
+    tri = np.array(topo.text.split(), dtype=np.int64).reshape(-1, 3)
+    pts = np.array(geo.text.split(), dtype=np.float64).reshape(-1, 2)
+    return pts, tri
+
+
 def write(path, points: np.ndarray, triangles: np.ndarray) -> None:
     """Write a triangle mesh; the format follows the file extension."""
     path = os.fspath(path)
@@ -75,7 +110,7 @@ def write(path, points: np.ndarray, triangles: np.ndarray) -> None:
     mesh = meshio.Mesh(pts3, [("triangle", np.asarray(triangles, dtype=np.int64))])
     try:
         if ext == ".xdmf":
-            meshio.xdmf.write(path, mesh, data_format="XML")
+            write_xdmf(path, points, triangles)
         else:
             meshio.write(path, mesh)
     except meshio.WriteError as exc:
@@ -87,8 +122,11 @@ def write(path, points: np.ndarray, triangles: np.ndarray) -> None:
 def read(path) -> tuple[np.ndarray, np.ndarray]:
     """Read a triangle mesh written by :func:`write`: ``(points (N, 2), triangles (M, 3))``."""
     path = os.fspath(path)
-    if os.path.splitext(path)[1].lower() in _TRIANGLE_EXT:
+    ext = os.path.splitext(path)[1].lower()
+    if ext in _TRIANGLE_EXT:
         return read_triangle(path)
+    if ext == ".xdmf":
+        return read_xdmf(path)
     import meshio
 
     m = meshio.read(path)
