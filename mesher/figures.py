@@ -34,8 +34,12 @@ def _triangles(ax, points, triangles, face="none", edge="k", lw=0.3, alpha=1.0):
     ax.add_collection(pc)
 
 
-def _frame(ax, mesh):
-    xmin, ymin, xmax, ymax = mesh.bbox
+def _frame(ax, mesh, root=False):
+    if root:
+        b = mesh.tree.boxes()
+        xmin, ymin, xmax, ymax = b[:, 0].min(), b[:, 1].min(), b[:, 2].max(), b[:, 3].max()
+    else:
+        xmin, ymin, xmax, ymax = mesh.bbox
     ax.set_xlim(xmin, xmax)
     ax.set_ylim(ymin, ymax)
     ax.set_aspect("equal")
@@ -71,7 +75,7 @@ def plot_quadtree(ax, mesh, points=None, f=None):
     if points is not None:
         p = np.asarray(points)
         ax.plot(p[:, 0], p[:, 1], "o", color="tab:blue", ms=4)
-    _frame(ax, mesh)
+    _frame(ax, mesh, root=True)
 
 
 def plot_background(ax, mesh, f=None):
@@ -84,7 +88,7 @@ def plot_background(ax, mesh, f=None):
     ax.plot(c[:, 0], c[:, 1], "x", color="tab:red", ms=3)
     if f is not None:
         _contour(ax, f, mesh)
-    _frame(ax, mesh)
+    _frame(ax, mesh, root=True)
 
 
 def plot_warped(ax, mesh):
@@ -94,7 +98,7 @@ def plot_warped(ax, mesh):
     ax.plot(w[:, 0], w[:, 1], "o", color="tab:red", ms=2.5)
     c = mesh.cut_points[mesh.cut_kept]
     ax.plot(c[:, 0], c[:, 1], "x", color="tab:green", ms=3)
-    _frame(ax, mesh)
+    _frame(ax, mesh, root=True)
 
 
 def plot_mesh(ax, mesh, lw=0.3):

@@ -3,24 +3,20 @@
 A side of a leaf is *split* when the leaf across it is smaller; its midpoint is
 then a vertex.  Two templates::
 
-    no split side                  at least one split side (here: S and E)
+    no split side: one diagonal,          split sides S and E (centre C):
+    ALWAYS lower-left to upper-right
 
-    UL ---------- UR               UL ---------- UR
-     | \\  (1)    /|                | \\        / |
-     |   \\     /  |                |   \\    /   ME
-     | (0) \\ /   |                |     C -----|
-     |    / \\     |   <- wrong:    |   /  |  \\   |
-                                   | /    |    \\ |
-    the diagonal is ALWAYS        LL ---- MS --- LR
-    LL -> UR:
+    UL ------------ UR                    UL ------------ UR
+     |  (1)       / |                      | \          / |
+     |          /   |                      |   \      /   |
+     |        /     |                      |     \  /     ME
+     |      /       |                      |      C ------|
+     |    /         |                      |    / | \     |
+     |  /       (0) |                      |  /   |   \   |
+    LL ------------ LR                    LL ---- MS ---- LR
 
-    UL ---------- UR
-     |          / |   triangle 0 = (LR, UR, LL), right angle at LR
-     |  (1)   /   |   triangle 1 = (UL, LL, UR), right angle at UL
-     |      /     |
-     |    /  (0)  |
-     |  /         |
-    LL ---------- LR
+    (0) = (LR, UR, LL), right angle at LR
+    (1) = (UL, LL, UR), right angle at UL
 
 A leaf with a split side gets its centre ``C`` joined to its four corners and
 to the midpoints of its split sides.  Walking the sides S, E, N, W (from corner

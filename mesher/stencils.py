@@ -54,16 +54,14 @@ def quad_diagonal(pattern) -> tuple[int, int]:
     """The diagonal that splits the quadrilateral of a pattern with two ``-`` and one ``+``.
 
     The background triangle is ``(r, a1, a2)`` = slots ``(0, 1, 2)``, ``r`` the
-    right-angle vertex; edge 1 (``a1 - a2``) is the hypotenuse::
+    right-angle vertex; ``c0``, ``c1``, ``c2`` (slots 3, 4, 5) are the cut points
+    of the legs ``r - a1``, the hypotenuse ``a1 - a2`` and the leg ``a2 - r``::
 
-        + at an acute vertex (a1 here)      + at the right angle r
-
-            a2                                  a2
-            | \\                                 | \\
-            |   \\                               |    \\
-            |    c1  (hypotenuse cut)           c2 --- \\   (join a1 to c2)
-            |  /  |                             |  ` .  \\
-            r ---c0-- a1(+)                   r(+)-c0--- a1
+        a2
+        | \
+        c2  c1          (i)  + at a1:  quad r, c0, c1, a2  ->  (r, c0, c1), (r, c1, a2)
+        |     \              + at a2:  quad r, a1, c1, c2  ->  (r, a1, c1), (r, c1, c2)
+        r --c0-- a1     (ii) + at r:   quad c0, a1, a2, c2 ->  (a1, a2, c2), (a1, c2, c0)
 
     (i) If the ``+`` vertex is acute (``a1`` or ``a2``): join ``r`` (slot 0) to
         the cut point on the hypotenuse (slot 4).
