@@ -45,3 +45,13 @@ def pytest_terminal_summary(terminalreporter):
             f"mesher: smallest angle at alpha=0.309017 over {_RECORD.meshes} meshes: "
             f"{_RECORD.smallest:.4f} deg ({_RECORD.where})"
         )
+
+
+def pytest_collection_modifyitems(config, items):
+    """Skip ``@pytest.mark.slow`` tests unless ``SLOW=1`` or ``-m`` selects them."""
+    if os.environ.get("SLOW") == "1" or "slow" in (config.getoption("-m") or ""):
+        return
+    skip = pytest.mark.skip(reason="slow test: set SLOW=1 to run")
+    for item in items:
+        if "slow" in item.keywords:
+            item.add_marker(skip)

@@ -35,7 +35,7 @@ from strategies import (
 )
 
 PAPER_BOUND = 5.65
-FAST = settings(max_examples=40, suppress_health_check=[HealthCheck.too_slow])
+FAST = settings(max_examples=100, suppress_health_check=[HealthCheck.too_slow])
 
 
 def _mesh_or_skip(f, bbox, h, **kw):
