@@ -1,6 +1,8 @@
 """Command line: ``python -m mesher {mesh, configs, figures} ...``.
 
-Exit status: 0 on success, 2 for bad input (one line on stderr, no traceback).
+One module per subcommand (``cli_mesh``, ``cli_configs``, ``cli_figures``), each
+with ``add_parser(subparsers)`` and ``run(args) -> int``.  Exit status: 0 on
+success, 2 for bad input (one line on stderr, no traceback).
 """
 
 from __future__ import annotations
@@ -8,9 +10,9 @@ from __future__ import annotations
 import argparse
 import sys
 
-from .commands import configs as _configs
-from .commands import figures as _figures
-from .commands import mesh as _mesh
+from . import cli_configs as _configs
+from . import cli_figures as _figures
+from . import cli_mesh as _mesh
 from .errors import MeshError
 
 __all__ = ["main", "UsageError"]

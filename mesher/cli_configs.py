@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import json
 
-from .common import add_domain_arguments, build_mesh
+from .cli_common import add_domain_arguments, build_mesh
 
 
 def add_parser(sub) -> None:
@@ -15,7 +15,7 @@ def add_parser(sub) -> None:
 
 
 def run(args) -> int:
-    from ..configs import configurations
+    from .configs import configurations
 
     m = build_mesh(args)
     cfg = configurations(m)

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from .common import certified_bound
+from .cli_common import certified_bound
 
 
 def add_parser(sub) -> None:
@@ -12,7 +12,7 @@ def add_parser(sub) -> None:
 
 
 def run(args) -> int:
-    from ..figures import make_figures
+    from .figures import make_figures
 
     _, bound = certified_bound(0.309017, "corner", False)
     names = make_figures(args.directory, bound=bound)

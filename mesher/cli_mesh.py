@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from .common import add_domain_arguments, build_mesh, certified_bound
+from .cli_common import add_domain_arguments, build_mesh, certified_bound
 
 
 def add_parser(sub) -> None:
@@ -27,7 +27,7 @@ def run(args) -> int:
     if args.output:
         m.write(args.output)
     if args.png:
-        from ..figures import save_mesh_png
+        from .figures import save_mesh_png
 
         save_mesh_png(m, args.png)
     text, _ = certified_bound(m.alpha, m.balance, m.keep_all_zero)

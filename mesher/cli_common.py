@@ -4,13 +4,13 @@ from __future__ import annotations
 
 import argparse
 
-from ..errors import MeshError
+from .errors import MeshError
 
 __all__ = ["add_domain_arguments", "build_mesh", "certified_bound"]
 
 
 def add_domain_arguments(p: argparse.ArgumentParser) -> None:
-    from ..shapes import BUILTIN
+    from .shapes import BUILTIN
 
     src = p.add_mutually_exclusive_group(required=True)
     src.add_argument("--shape", choices=sorted(BUILTIN), help="a built-in domain")
@@ -28,8 +28,8 @@ def add_domain_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def build_mesh(args):
-    from ..api import DEFAULT_MAX_LEAVES, mesh, mesh_image
-    from ..shapes import BUILTIN
+    from .api import DEFAULT_MAX_LEAVES, mesh, mesh_image
+    from .shapes import BUILTIN
 
     kw = dict(
         alpha=args.alpha,
