@@ -1,0 +1,23 @@
+"""Computer-assisted proof of the mesher's minimum angle.
+
+Pipeline: :mod:`neighbourhood` (balanced neighbourhoods of a leaf) -> :mod:`fill`
+(templates) -> :mod:`enumeration` (configurations) -> :mod:`stencils` and :mod:`cases`
+(segment cases) -> :mod:`lemma` (endpoint lemma, sympy) -> :mod:`certify` (exact witnesses
+and mpmath interval claims) -> :mod:`search` (alpha bisection) -> :mod:`certificate`
+(JSON) -> :mod:`report`.
+"""
+from .api import BoundInfo, bound_for, parse_alpha
+from .cases import CaseSet
+from .certify import CertificationError, Result, certify
+from .covers import Coverage, CoversInputError, parse as parse_configuration
+from .enumeration import Configuration, enumerate_configurations
+from .neighbourhood import BALANCE_MODES, neighbourhoods
+from .search import AlphaSearch
+from .stencils import quad_split, stencil
+
+__all__ = [
+    "AlphaSearch", "BALANCE_MODES", "BoundInfo", "CaseSet", "CertificationError",
+    "Configuration", "Coverage", "CoversInputError", "Result", "bound_for", "certify",
+    "enumerate_configurations", "neighbourhoods", "parse_alpha", "parse_configuration",
+    "quad_split", "stencil",
+]

@@ -1,0 +1,180 @@
+"""Write and read certificates (format: docs/certificate-format.md).
+
+The writer is deterministic: same inputs, same bytes.  Every rational is an exact
+``"p/q"`` string in leaf units; every decimal is exact.
+"""
+from __future__ import annotations
+
+import hashlib
+import json
+import platform
+from fractions import Fraction
+
+import mpmath
+import sympy
+
+from .cases import CaseSet, scaled_endpoints
+from .lattice import UNIT, fraction_str
+
+FORMAT = "gradedmesh-certificate/1"
+VERSION = "0.1.0"
+
+STENCIL_RULE = ("walk the background triangle's vertices counter-clockwise from the "
+                "right-angle vertex; emit a vertex whose sign is <= 0, and the cut point "
+                "of each edge whose end signs are strictly opposite; three points form "
+                "the output triangle, fewer give none, four form a quadrilateral")
+QUAD_RULE = ("+ at an acute vertex: join the right-angle vertex to the cut point on the "
+             "hypotenuse; + at the right-angle vertex: join the vertex after it to the "
+             "cut point of the edge from the vertex before it")
+
+
+def canonical_json(obj) -> str:
+    return json.dumps(obj, sort_keys=True, separators=(",", ":"), ensure_ascii=True)
+
+
+def sha256_hex(obj) -> str:
+    return hashlib.sha256(canonical_json(obj).encode("utf-8")).hexdigest()
+
+
+def lattice_str(v: int) -> str:
+    return fraction_str(Fraction(v, UNIT))
+
+
+def point_json(p):
+    return [lattice_str(p[0]), lattice_str(p[1])]
+
+
+def key_json(key):
+    """The case key as a list of lists of strings (hashed for the case id)."""
+    out = []
+    for d in key:
+        row = [d[0], *point_json(d[1])]
+        if d[0] != "fixed":
+            row += point_json(d[2])
+        out.append(row)
+    return out
+
+
+def config_json(config):
+    return {"triangle": [point_json(p) for p in config.triangle],
+            "edges": [[point_json(e) for e in es] for es in config.edges]}
+
+
+def config_id(config) -> str:
+    return "C" + sha256_hex(config_json(config))[:12]
+
+
+def case_id(key) -> str:
+    return "K" + sha256_hex(key_json(key))[:12]
+
+
+def _decimal_pair(lo: Fraction, hi: Fraction, digits: int = 12):
+    from .intervals import decimal, round_down, round_up
+    return [decimal(round_down(lo, digits), digits), decimal(round_up(hi, digits), digits)]
+
+
+def case_json(key, alpha: Fraction, witness) -> dict:
+    den = alpha.denominator * UNIT
+    ends = scaled_endpoints(key, alpha)
+    verts = []
+    for d, seg in zip(key, ends):
+        v = {"kind": d[0], "point": point_json(d[1])}
+        if d[0] == "warp":
+            v["edge"] = point_json(d[2])
+        elif d[0] == "cut":
+            v["to"] = point_json(d[2])
+        v["segment"] = [[fraction_str(Fraction(x, den)), fraction_str(Fraction(y, den))]
+                        for (x, y) in seg]
+        verts.append(v)
+    return {"id": case_id(key), "vertices": verts,
+            "witness": {"corner": list(witness.corner), "vertex": witness.vertex,
+                        "angle_degrees": _decimal_pair(*witness.enclosure)}}
+
+
+def tools() -> dict:
+    return {"python": platform.python_version(), "mpmath": mpmath.__version__,
+            "sympy": sympy.__version__, "prover": VERSION}
+
+
+def build(result, configs, cases: CaseSet, stats: dict) -> dict:
+    """The certificate object for a certified :class:`prover.certify.Result`."""
+    if not result.certified:
+        raise ValueError("no positive bound at this alpha: nothing to certify")
+    from .intervals import decimal
+    alpha = result.alpha
+    theta = fraction_str(result.theta)
+    policy = "keep" if result.keep_all_zero else "drop"
+    cfg_rows = []
+    limiting = set(result.limiting)
+    for c, idx, worst in zip(configs, cases.per_config, result.worst_per_config):
+        row = {"id": config_id(c), "kind": c.kind, **config_json(c),
+               "cases": int(len(idx)), "worst_case": case_id(cases.keys[worst])}
+        cfg_rows.append((row, worst in limiting))
+    obj = {
+        "format": FORMAT,
+        "statement": (
+            f"For alpha = {fraction_str(alpha)}, balance mode '{result.mode}' and all-zero "
+            f"triangles {'kept' if result.keep_all_zero else 'dropped'}: every triangle the "
+            "mesher can output from a background triangle in any of the enumerated "
+            "configurations, under any sign pattern and any positions of cut points in "
+            "[alpha, 1 - alpha] of their edge and of warped vertices on [v, v + alpha e) "
+            f"of an incident edge e, is counter-clockwise and has every angle >= {theta} "
+            "degrees."),
+        "model": {"alpha": fraction_str(alpha), "balance": result.mode, "all_zero": policy,
+                  "stencil": STENCIL_RULE, "quad_rule": QUAD_RULE},
+        "tools": tools(),
+        "enumeration": {"neighbourhoods": stats["neighbourhoods"],
+                        "configurations": len(configs), "cases": len(cases.keys),
+                        "by_kind": stats["by_kind"]},
+        "threshold": {"degrees": theta, "tangent": fraction_str(result.tangent)},
+        "bound": {"degrees": theta,
+                  "min_angle_degrees": _decimal_pair(*result.min_enclosure),
+                  "limiting_cases": sorted(case_id(cases.keys[k]) for k in result.limiting),
+                  "limiting_configurations": sorted(r["id"] for r, lim in cfg_rows if lim)},
+        "configurations": [r for r, _ in cfg_rows],
+        "cases": [case_json(k, alpha, w) for k, w in zip(cases.keys, result.witnesses)],
+    }
+    obj["sha256"] = sha256_hex(obj)
+    return obj
+
+
+def dumps(obj) -> str:
+    """Deterministic text: header keys indented, one configuration or case per line."""
+    lines = ["{"]
+    keys = list(obj)
+    for n, k in enumerate(keys):
+        end = "," if n < len(keys) - 1 else ""
+        v = obj[k]
+        if isinstance(v, list) and v and isinstance(v[0], dict):
+            lines.append(f" {json.dumps(k)}: [")
+            for m, item in enumerate(v):
+                sep = "," if m < len(v) - 1 else ""
+                lines.append("  " + json.dumps(item, sort_keys=True, separators=(",", ":")) + sep)
+            lines.append(" ]" + end)
+        else:
+            lines.append(f" {json.dumps(k)}: " + json.dumps(v, sort_keys=True) + end)
+    lines.append("}")
+    return "\n".join(lines) + "\n"
+
+
+def _parse_lattice(s: str) -> int:
+    q = Fraction(s) * UNIT
+    if q.denominator != 1:
+        raise ValueError(f"{s} is not on the lattice")
+    return int(q)
+
+
+def keys_from(obj) -> list:
+    """Case keys (lattice form) from a loaded certificate, in file order."""
+    keys = []
+    for case in obj["cases"]:
+        key = []
+        for v in case["vertices"]:
+            p = tuple(_parse_lattice(x) for x in v["point"])
+            if v["kind"] == "fixed":
+                key.append(("fixed", p))
+            else:
+                other = v["edge"] if v["kind"] == "warp" else v["to"]
+                key.append((v["kind"], p, tuple(_parse_lattice(x) for x in other)))
+        keys.append(tuple(key))
+    return keys

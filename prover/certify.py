@@ -1,0 +1,179 @@
+"""Certify a lower bound on every angle for one (alpha, balance mode, all-zero policy).
+
+Steps, each of which the independent checker repeats in its own way:
+
+1. every case is evaluated exactly (integers over one common denominator) at its 8
+   endpoint combinations; its witness is the combination and vertex with the smallest
+   angle, found by exact comparison of cotangents;
+2. the global minimum is enclosed in degrees with the rigorous interval arctangent;
+3. a decimal bound ``theta`` just below it and a rational ``t >= tan(theta)`` are chosen;
+4. every endpoint combination of every case is re-evaluated in mpmath interval
+   arithmetic: orientation > 0 and ``cross - t dot >= 0`` at each vertex;
+5. the endpoint lemma's hypothesis is checked for every case (:mod:`prover.lemma`).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from fractions import Fraction
+
+from . import intervals as I
+from . import lemma
+from .cases import CORNERS, CaseSet, scaled_endpoints
+from .progress import Progress
+
+BOUND_DIGITS = 6
+TANGENT_DIGITS = 15
+
+
+class CertificationError(RuntimeError):
+    """A step that should hold did not: the bound is not certified."""
+
+
+def corner_products(ends, corner):
+    """Exact ``(cross, (dot0, dot1, dot2))`` of the triangle at one endpoint combination."""
+    a, b, c = (ends[k][corner[k]] for k in range(3))
+    e0 = (b[0] - a[0], b[1] - a[1])
+    e1 = (c[0] - b[0], c[1] - b[1])
+    e2 = (a[0] - c[0], a[1] - c[1])
+    cross = e0[0] * e1[1] - e0[1] * e1[0]
+    dots = (-(e0[0] * e2[0] + e0[1] * e2[1]),
+            -(e1[0] * e0[0] + e1[1] * e0[1]),
+            -(e2[0] * e1[0] + e2[1] * e1[1]))
+    return cross, dots
+
+
+def smaller_angle(c1, d1, c2, d2) -> bool:
+    """Angle with (cross c1 > 0, dot d1) is strictly smaller than (c2 > 0, d2)."""
+    return d1 * c2 > d2 * c1
+
+
+@dataclass
+class Witness:
+    corner: tuple
+    vertex: int
+    cross: int
+    dot: int
+    enclosure: tuple = None      # (lo, hi) Fractions, degrees
+
+
+@dataclass
+class Result:
+    """Everything a certificate records for one (alpha, mode, policy)."""
+
+    alpha: Fraction
+    mode: str
+    keep_all_zero: bool
+    witnesses: list                      # per case
+    inverted: list = field(default_factory=list)   # cases with a non-positive orientation
+    theta: Fraction = None
+    tangent: Fraction = None
+    min_enclosure: tuple = None
+    limiting: list = field(default_factory=list)
+    worst_per_config: list = field(default_factory=list)
+
+    @property
+    def certified(self) -> bool:
+        return self.theta is not None
+
+
+def exact_witnesses(cases: CaseSet, alpha: Fraction, progress=None):
+    """Witness of every case; ``None`` for a case that is inverted or degenerate at
+    some endpoint combination (then no positive bound exists at this alpha)."""
+    out = []
+    for key in cases.keys:
+        ends = scaled_endpoints(key, alpha)
+        best = None
+        for corner in CORNERS:
+            cross, dots = corner_products(ends, corner)
+            if cross <= 0:
+                best = None
+                break
+            for v in range(3):
+                if best is None or smaller_angle(cross, dots[v], best.cross, best.dot):
+                    best = Witness(corner, v, cross, dots[v])
+        out.append(best)
+        if progress:
+            progress.advance()
+    return out
+
+
+def interval_claims(ctx, key, alpha: Fraction, t: Fraction) -> bool:
+    """Orientation > 0 and every angle test ``cross - t dot >= 0`` at all 8 endpoint
+    combinations, in interval arithmetic from exact inputs."""
+    ends = [[(ctx.mpf(x), ctx.mpf(y)) for (x, y) in seg] for seg in scaled_endpoints(key, alpha)]
+    tn, td = ctx.mpf(t.numerator), ctx.mpf(t.denominator)
+    for corner in CORNERS:
+        a, b, c = (ends[k][corner[k]] for k in range(3))
+        e0 = (b[0] - a[0], b[1] - a[1])
+        e1 = (c[0] - b[0], c[1] - b[1])
+        e2 = (a[0] - c[0], a[1] - c[1])
+        cross = e0[0] * e1[1] - e0[1] * e1[0]
+        if not I.positive(cross):
+            return False
+        for u, w in ((e0, e2), (e1, e0), (e2, e1)):
+            dot = -(u[0] * w[0] + u[1] * w[1])
+            if not I.nonnegative(td * cross - tn * dot):
+                return False
+    return True
+
+
+def directions(key, alpha: Fraction):
+    """Exact segment direction of each vertex (leaf units scaled by q), for the lemma."""
+    return [(e[1][0] - e[0][0], e[1][1] - e[0][1]) for e in scaled_endpoints(key, alpha)]
+
+
+def certify(cases: CaseSet, alpha: Fraction, mode: str, keep_all_zero: bool,
+            quiet: bool = False, prec: int = 53) -> Result:
+    """Certify the bound at ``alpha``; ``Result.certified`` is False when some case is
+    inverted or degenerate (no positive bound), never when a check merely fails: a
+    failing check raises :class:`CertificationError`."""
+    alpha = Fraction(alpha)
+    if not 0 < alpha < Fraction(1, 2):
+        raise ValueError(f"alpha must lie in (0, 1/2), got {alpha}")
+    tag = f"a={float(alpha):.6f} {mode}/{'keep' if keep_all_zero else 'drop'}"
+    n = len(cases.keys)
+    bar = Progress(f"exact witnesses {tag}", n, quiet)
+    wit = exact_witnesses(cases, alpha, bar)
+    bar.close()
+    res = Result(alpha, mode, keep_all_zero, wit)
+    res.inverted = [k for k, w in enumerate(wit) if w is None]
+    if res.inverted:
+        return res
+
+    ctx = I.context(prec)
+    worst = 0
+    for k in range(1, n):
+        w, b = wit[k], wit[worst]
+        if smaller_angle(w.cross, w.dot, b.cross, b.dot):
+            worst = k
+    b = wit[worst]
+    res.limiting = [k for k in range(n)
+                    if not smaller_angle(b.cross, b.dot, wit[k].cross, wit[k].dot)]
+    for w in wit:
+        w.enclosure = I.endpoints(I.angle_degrees(ctx, Fraction(w.cross), Fraction(w.dot)))
+    lo, hi = wit[worst].enclosure
+    res.min_enclosure = (I.round_down(lo, 12), I.round_up(hi, 12))
+    theta = I.round_down(lo - Fraction(1, 10**9), BOUND_DIGITS)
+    if theta <= 0:
+        raise CertificationError(f"minimum angle {float(lo)} is too small to certify")
+    t = I.round_up(I.tan_upper(I.context(113), theta), TANGENT_DIGITS)
+
+    bar = Progress(f"interval claims {tag}", n, quiet)
+    for k, key in enumerate(cases.keys):
+        if not (interval_claims(ctx, key, alpha, t)
+                or interval_claims(I.context(4 * prec), key, alpha, t)):
+            raise CertificationError(f"interval check failed for case {k} {key}")
+        if not lemma.check(directions(key, alpha), t):
+            raise CertificationError(f"lemma hypothesis fails for case {k} {key}")
+        bar.advance()
+    bar.close()
+    res.theta, res.tangent = theta, t
+    res.worst_per_config = []
+    for idx in cases.per_config or []:
+        best = int(idx[0])
+        for k in idx[1:]:
+            k = int(k)
+            if smaller_angle(wit[k].cross, wit[k].dot, wit[best].cross, wit[best].dot):
+                best = k
+        res.worst_per_config.append(best)
+    return res

@@ -1,0 +1,94 @@
+"""``python -m prover``: ``prove``, ``covers``, ``bound``.  Exit 0 success, 1 a negative
+answer (not covered), 2 bad input."""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+
+class UsageError(Exception):
+    pass
+
+
+def _cmd_prove(args) -> int:
+    from .pipeline import prove
+    prove(Path(args.outdir), quiet=args.quiet)
+    return 0
+
+
+def _cmd_covers(args) -> int:
+    from .covers import Coverage, CoversInputError, parse
+    from .pipeline import enumeration
+    try:
+        text = Path(args.file).read_text()
+    except OSError as e:
+        raise UsageError(f"cannot read {args.file}: {e.strerror}") from None
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as e:
+        raise UsageError(f"{args.file} is not valid JSON ({e.msg} at line {e.lineno})") from None
+    if not isinstance(data, list):
+        raise UsageError(f"{args.file} must hold a JSON list of configurations")
+    try:
+        configs = [parse(item, n) for n, item in enumerate(data)]
+    except CoversInputError as e:
+        raise UsageError(f"{args.file}: {e}") from None
+    cov = Coverage(enumeration(args.balance)[0])
+    missing = [(n, item) for n, (item, c) in enumerate(zip(data, configs)) if not cov.covered(c)]
+    for n, item in missing:
+        print(f"uncovered configuration {n}: {json.dumps(item)}")
+    print(f"{len(configs) - len(missing)} of {len(configs)} configurations covered "
+          f"(balance {args.balance})")
+    return 1 if missing else 0
+
+
+def _cmd_bound(args) -> int:
+    from .api import bound_for
+    info = bound_for(args.alpha, args.balance, args.keep_all_zero)
+    if info.degrees is None:
+        print(f"alpha {args.alpha}: no positive bound (some configuration can invert)")
+    else:
+        print(f"alpha {args.alpha}: every angle >= {float(info.theta):.6f} deg (certified)")
+    return 0
+
+
+def _alpha(text: str):
+    from .api import parse_alpha
+    try:
+        return parse_alpha(text)
+    except ValueError as e:
+        raise argparse.ArgumentTypeError(str(e)) from None
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="prover", description=__doc__)
+    sub = p.add_subparsers(dest="command", required=True)
+    pr = sub.add_parser("prove", help="enumerate, bisect alpha, certify, write certificates")
+    pr.add_argument("--outdir", default=str(Path(__file__).resolve().parent.parent / "certificates"))
+    pr.add_argument("--quiet", action="store_true")
+    pr.set_defaults(func=_cmd_prove)
+    cv = sub.add_parser("covers", help="are these local configurations covered?")
+    cv.add_argument("file")
+    cv.add_argument("--balance", choices=("corner", "edge"), default="corner")
+    cv.set_defaults(func=_cmd_covers)
+    bd = sub.add_parser("bound", help="certified bound for one alpha")
+    bd.add_argument("alpha", type=_alpha)
+    bd.add_argument("--balance", choices=("corner", "edge"), default="corner")
+    bd.add_argument("--keep-all-zero", action="store_true")
+    bd.set_defaults(func=_cmd_bound)
+    return p
+
+
+def main(argv=None) -> int:
+    parser = build_parser()
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as e:
+        return 2 if e.code else 0
+    try:
+        return args.func(args)
+    except UsageError as e:
+        print(f"prover: error: {e}", file=sys.stderr)
+        return 2

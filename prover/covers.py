@@ -1,0 +1,91 @@
+"""Is a given local configuration covered by the enumeration?
+
+Input (the ``covers`` format): ``{"triangle": [[x, y] x3], "edges": [[[dx, dy], ...] x3]}``
+in units where the triangle's leaf is ``[0, 1]^2``, in any of the square's eight
+orientations and any vertex order.  A configuration is covered when, under one symmetry,
+its triangle is an enumerated triangle and the edges at each vertex are a subset of that
+enumerated configuration's edges (a subset arises at the border of the quadtree's root,
+where a vertex has fewer neighbours; every case it produces is a case of the superset).
+"""
+from __future__ import annotations
+
+from collections import defaultdict
+from fractions import Fraction
+
+from .enumeration import Configuration
+from .lattice import SYMMETRIES, UNIT
+
+
+class CoversInputError(ValueError):
+    """The covers input is malformed."""
+
+
+def _lattice(v, where: str) -> int:
+    try:
+        q = Fraction(v) if isinstance(v, str) else Fraction(v).limit_denominator(10**9)
+    except (TypeError, ValueError, ZeroDivisionError):
+        raise CoversInputError(f"{where}: {v!r} is not a number") from None
+    if isinstance(v, float) and Fraction(v) != q:
+        q = Fraction(v)
+    n = q * UNIT
+    if n.denominator != 1:
+        raise CoversInputError(f"{where}: {v!r} is not a multiple of 1/{UNIT}")
+    return int(n)
+
+
+def _pair(p, where):
+    if not isinstance(p, (list, tuple)) or len(p) != 2 or isinstance(p, str):
+        raise CoversInputError(f"{where}: expected [x, y], got {p!r}")
+    return (_lattice(p[0], where), _lattice(p[1], where))
+
+
+def parse(item, n: int = 0) -> Configuration:
+    """One covers-format object as a :class:`Configuration` (right angle first, CCW)."""
+    where = f"configuration {n}"
+    if not isinstance(item, dict) or "triangle" not in item or "edges" not in item:
+        raise CoversInputError(f"{where}: expected an object with 'triangle' and 'edges'")
+    tri, eds = item["triangle"], item["edges"]
+    if not isinstance(tri, list) or len(tri) != 3 or not isinstance(eds, list) or len(eds) != 3:
+        raise CoversInputError(f"{where}: 'triangle' and 'edges' must both have 3 entries")
+    pts = [_pair(p, f"{where} triangle") for p in tri]
+    stars = []
+    for i, es in enumerate(eds):
+        if not isinstance(es, list):
+            raise CoversInputError(f"{where} edges[{i}]: expected a list of [dx, dy]")
+        stars.append(tuple(sorted({_pair(e, f"{where} edges[{i}]") for e in es})))
+    (x0, y0), (x1, y1), (x2, y2) = pts
+    cross = (x1 - x0) * (y2 - y0) - (y1 - y0) * (x2 - x0)
+    if cross == 0:
+        raise CoversInputError(f"{where}: the triangle is degenerate")
+    order = [0, 1, 2] if cross > 0 else [0, 2, 1]
+    pts = [pts[i] for i in order]
+    stars = [stars[i] for i in order]
+    for r in range(3):
+        a, b, c = pts[r], pts[(r + 1) % 3], pts[(r + 2) % 3]
+        if (b[0] - a[0]) * (c[0] - a[0]) + (b[1] - a[1]) * (c[1] - a[1]) == 0:
+            pts = pts[r:] + pts[:r]
+            stars = stars[r:] + stars[:r]
+            break
+    else:
+        raise CoversInputError(f"{where}: the triangle has no right angle")
+    return Configuration(tuple(pts), tuple(stars))
+
+
+class Coverage:
+    """Index of an enumeration for exact and subset look-ups."""
+
+    def __init__(self, configs):
+        self.exact = set(configs)
+        self.by_triangle = defaultdict(list)
+        for c in configs:
+            self.by_triangle[c.triangle].append(c)
+
+    def covered(self, config: Configuration) -> bool:
+        if config.canonical() in self.exact:
+            return True
+        for sym in SYMMETRIES:
+            t = config.transformed(sym)
+            for c in self.by_triangle.get(t.triangle, ()):
+                if all(set(a) <= set(b) for a, b in zip(t.edges, c.edges)):
+                    return True
+        return False

@@ -1,0 +1,95 @@
+"""The endpoint lemma's hypothesis, derived with sympy and checked for every case.
+
+Lemma (docs/endpoint-lemma.md).  Let ``P(s_0, s_1, s_2)`` be a polynomial such that for
+each ``k`` its degree in ``s_k`` is at most 2 and every monomial containing ``s_k^2`` is a
+non-positive constant times ``s_k^2``.  Then the minimum of ``P`` over ``[0, 1]^3`` is
+attained at one of the 8 corners.
+
+The proof applies it to the orientation ``cross(B-A, C-A)`` and to the angle tests
+``cross - t dot`` at each vertex, where vertex ``k`` is ``E_k + s_k d_k``.  Here sympy
+expands those four polynomials once with fully symbolic ``E_k, d_k, t``; :func:`check`
+then instantiates the coefficient of every square with a case's exact directions.
+"""
+from __future__ import annotations
+
+from fractions import Fraction
+from functools import lru_cache
+
+import sympy as sp
+
+S = sp.symbols("s0:3")
+T = sp.Symbol("t", nonnegative=True)
+_E = [sp.symbols(f"e{k}x e{k}y") for k in range(3)]
+_D = [sp.symbols(f"d{k}x d{k}y") for k in range(3)]
+
+
+def _vertex(k):
+    return [_E[k][0] + S[k] * _D[k][0], _E[k][1] + S[k] * _D[k][1]]
+
+
+@lru_cache(maxsize=1)
+def polynomials():
+    """``{"cross": poly, "angle0": poly, ...}`` as sympy Polys in ``s0, s1, s2``."""
+    P = [_vertex(k) for k in range(3)]
+    out = {}
+    u = [P[1][0] - P[0][0], P[1][1] - P[0][1]]
+    v = [P[2][0] - P[0][0], P[2][1] - P[0][1]]
+    cross = u[0] * v[1] - u[1] * v[0]
+    out["cross"] = sp.Poly(sp.expand(cross), *S)
+    for a in range(3):
+        b, c = (a + 1) % 3, (a + 2) % 3
+        u = [P[b][0] - P[a][0], P[b][1] - P[a][1]]
+        v = [P[c][0] - P[a][0], P[c][1] - P[a][1]]
+        dot = u[0] * v[0] + u[1] * v[1]
+        out[f"angle{a}"] = sp.Poly(sp.expand(cross - T * dot), *S)
+    return out
+
+
+@lru_cache(maxsize=1)
+def square_coefficients():
+    """For each polynomial and parameter ``k``: the coefficient of ``s_k^2`` as a sympy
+    expression in ``d, t``.  Raises if any polynomial has degree > 2 in a parameter or a
+    monomial with a square that also involves another parameter: that would break the
+    lemma for every case, not just some."""
+    out = {}
+    for name, poly in polynomials().items():
+        coeffs = []
+        for k in range(3):
+            if poly.degree(S[k]) > 2:
+                raise ArithmeticError(f"{name} has degree > 2 in s{k}")
+            c = sp.Integer(0)
+            for monom, coef in poly.terms():
+                if monom[k] == 2:
+                    if any(monom[j] for j in range(3) if j != k):
+                        raise ArithmeticError(f"{name}: s{k}^2 is multiplied by another parameter")
+                    c += coef
+                if any(e < 0 for e in monom):
+                    raise ArithmeticError(f"{name}: negative exponent")
+            if c.free_symbols - set(_D[k]) - {T}:
+                raise ArithmeticError(f"{name}: s{k}^2 coefficient depends on positions")
+            coeffs.append(sp.lambdify((_D[k][0], _D[k][1], T), c, modules=[{}]))
+        out[name] = coeffs
+    return out
+
+
+def check(directions, t: Fraction) -> bool:
+    """True when every square coefficient is <= 0 for these exact segment directions
+    ``d_k`` (``(0, 0)`` for a fixed vertex) and threshold tangent ``t >= 0``."""
+    if t < 0:
+        return False
+    for coeffs in square_coefficients().values():
+        for k, f in enumerate(coeffs):
+            dx, dy = directions[k]
+            if f(Fraction(dx), Fraction(dy), Fraction(t)) > 0:
+                return False
+    return True
+
+
+def describe() -> dict:
+    """The symbolic coefficients, for the report."""
+    P = polynomials()
+    out = {}
+    for name, poly in P.items():
+        out[name] = {f"s{k}^2": str(sp.factor(sum(c for m, c in poly.terms() if m[k] == 2)))
+                     for k in range(3)}
+    return out

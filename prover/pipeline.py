@@ -1,0 +1,131 @@
+"""``make prove``: enumerate, search alpha, certify, write certificates and the report."""
+from __future__ import annotations
+
+import sys
+import time
+from dataclasses import dataclass, field
+from fractions import Fraction
+from functools import lru_cache
+from pathlib import Path
+
+from . import certificate
+from .cases import CaseSet
+from .certify import certify
+from .enumeration import enumerate_configurations
+from .neighbourhood import BALANCE_MODES
+from .progress import Progress
+from .search import AlphaSearch
+
+PAPER_ALPHA = Fraction(309017, 10**6)
+POLICIES = (False, True)          # keep_all_zero
+
+
+def policy_name(keep: bool) -> str:
+    return "keep" if keep else "drop"
+
+
+def certificate_name(mode: str, keep: bool, alpha: Fraction) -> str:
+    return f"{mode}-{policy_name(keep)}-alpha-{float(alpha):.6f}.json"
+
+
+@lru_cache(maxsize=None)
+def enumeration(mode: str):
+    """Cached ``(configs, stats)`` of :func:`enumerate_configurations`."""
+    return enumerate_configurations(mode)
+
+
+@lru_cache(maxsize=None)
+def case_sets(mode: str) -> tuple[CaseSet, CaseSet]:
+    """Cached ``(drop, keep)`` case sets of a balance mode."""
+    return CaseSet.build_both(enumeration(mode)[0])
+
+
+def case_set(mode: str, keep: bool) -> CaseSet:
+    return case_sets(mode)[1 if keep else 0]
+
+
+@dataclass
+class Run:
+    """What one ``prove`` run found, for the summary and the report."""
+
+    phases: dict = field(default_factory=dict)
+    stats: dict = field(default_factory=dict)        # mode -> enumeration counts
+    keys: dict = field(default_factory=dict)         # (mode, keep) -> case keys
+    searches: dict = field(default_factory=dict)     # (mode, keep) -> (alpha, bracket, steps)
+    results: dict = field(default_factory=dict)      # (mode, keep, alpha) -> Result
+    files: list = field(default_factory=list)
+
+
+def prove_mode(mode: str, outdir: Path, quiet: bool) -> Run:
+    """Everything for one balance mode (run in its own process)."""
+    run = Run()
+    t0 = time.perf_counter()
+    configs, stats = enumeration(mode)
+    bar = Progress(f"cases {mode}", 1, quiet)
+    sets = case_sets(mode)
+    bar.advance()
+    bar.close()
+    run.stats[mode] = stats
+    t1 = time.perf_counter()
+    run.phases["enumeration and cases"] = t1 - t0
+    bar = Progress(f"bisect alpha {mode} (tol 1e-6)", 2 * 20, quiet)
+    for keep in POLICIES:
+        run.keys[(mode, keep)] = sets[keep].keys
+        run.searches[(mode, keep)] = AlphaSearch(sets[keep]).optimise(progress=bar)
+    bar.close()
+    t2 = time.perf_counter()
+    run.phases["alpha bisection"] = t2 - t1
+    for keep in POLICIES:
+        best = run.searches[(mode, keep)][0]
+        for alpha in sorted({PAPER_ALPHA, best}):
+            res = certify(sets[keep], alpha, mode, keep, quiet=quiet)
+            run.results[(mode, keep, alpha)] = res
+            if res.certified:
+                obj = certificate.build(res, configs, sets[keep], stats)
+                path = outdir / certificate_name(mode, keep, alpha)
+                path.write_text(certificate.dumps(obj))
+                run.files.append(path)
+    run.phases["certification and writing"] = time.perf_counter() - t2
+    return run
+
+
+def prove(outdir: Path, quiet: bool = False, out=sys.stdout, jobs: int = 2) -> Run:
+    """Both balance modes (in parallel when ``jobs > 1``), then the report."""
+    outdir.mkdir(parents=True, exist_ok=True)
+    for old in outdir.glob("*-alpha-*.json"):
+        old.unlink()
+    t0 = time.perf_counter()
+    if jobs > 1:
+        from concurrent.futures import ProcessPoolExecutor
+        with ProcessPoolExecutor(max_workers=min(jobs, len(BALANCE_MODES))) as ex:
+            parts = list(ex.map(prove_mode, BALANCE_MODES, [outdir] * 2, [quiet] * 2))
+    else:
+        parts = [prove_mode(m, outdir, quiet) for m in BALANCE_MODES]
+    run = Run()
+    for part in parts:
+        for name in ("stats", "keys", "searches", "results"):
+            getattr(run, name).update(getattr(part, name))
+        run.files += part.files
+        for k, v in part.phases.items():
+            run.phases[f"{k} (max over modes)"] = max(run.phases.get(f"{k} (max over modes)", 0), v)
+    t1 = time.perf_counter()
+    run.phases["modes in parallel, wall"] = t1 - t0
+    from .report import write_report
+    write_report(run, outdir)
+    run.phases["report and figures"] = time.perf_counter() - t1
+    print_summary(run, out)
+    return run
+
+
+def print_summary(run: Run, out):
+    print("\nmode    all-zero  alpha      certified bound (deg)  min-angle enclosure", file=out)
+    for (mode, keep, alpha), res in sorted(run.results.items()):
+        tag = "  (paper)" if alpha == PAPER_ALPHA else "  (best)"
+        if res.certified:
+            enc = f"[{float(res.min_enclosure[0]):.9f}, {float(res.min_enclosure[1]):.9f}]"
+            print(f"{mode:<7} {policy_name(keep):<9} {float(alpha):.6f}   "
+                  f">= {float(res.theta):.6f}          {enc}{tag}", file=out)
+        else:
+            print(f"{mode:<7} {policy_name(keep):<9} {float(alpha):.6f}   no positive bound{tag}",
+                  file=out)
+    print("\nphase times: " + ", ".join(f"{k} {v:.1f} s" for k, v in run.phases.items()), file=out)
