@@ -424,6 +424,12 @@ def sized(value, n: int, where: str) -> list:
     return value
 
 
+def strings(value: list, where: str) -> list:
+    if not all(isinstance(s, str) for s in value):
+        raise FormatError(f"{where}: expected a list of strings")
+    return value
+
+
 def point(value, where: str) -> tuple[Fraction, Fraction]:
     x, y = sized(value, 2, where)
     return rational(x, where), rational(y, where)
@@ -496,8 +502,8 @@ def parse_config(obj, n: int) -> Config:
     tri = tuple(point(p, where) for p in tri_raw)
     edges = []
     for es in edges_raw:
-        if not isinstance(es, list) or not es:
-            raise FormatError(f"{where}: edges must be non-empty lists")
+        if not isinstance(es, list):
+            raise FormatError(f"{where}: edges must be lists of vectors")
         edges.append(tuple(point(e, where) for e in es))
     return Config(cid, kind, {"edges": edges_raw, "triangle": tri_raw}, tri, tuple(edges),
                   field(obj, "cases", int, where), field(obj, "worst_case", str, where))
@@ -526,6 +532,75 @@ def load(path: str):
 
 # ------------------------------------------------------------------------ checking
 
+@dataclass(frozen=True)
+class Certificate:
+    """The parsed certificate (rationals exact, structure validated)."""
+    raw: dict
+    alpha: Fraction
+    keep_all_zero: bool
+    theta: Fraction
+    t: Fraction
+    min_angle: tuple
+    limiting_cases: list
+    limiting_configurations: list
+    configurations: list
+    cases: list
+
+
+def parse(cert) -> Certificate:
+    """Validate the shape of a certificate (FormatError) and read its numbers."""
+    if field(cert, "format", str, "certificate") != FORMAT:
+        raise FormatError(f"format is not {FORMAT!r}")
+    field(cert, "sha256", str, "certificate")
+    field(cert, "enumeration", dict, "certificate")
+    model = field(cert, "model", dict, "certificate")
+    alpha = rational(field(model, "alpha", str, "model"), "model.alpha")
+    all_zero = field(model, "all_zero", str, "model")
+    if all_zero not in ("drop", "keep") or field(model, "balance", str, "model") not in (
+            "corner", "edge"):
+        raise FormatError("model: all_zero must be drop or keep, balance corner or edge")
+    threshold = field(cert, "threshold", dict, "certificate")
+    bound = field(cert, "bound", dict, "certificate")
+    mins = sized(field(bound, "min_angle_degrees", list, "bound"), 2, "bound.min_angle_degrees")
+    theta = rational(field(threshold, "degrees", str, "threshold"), "threshold.degrees")
+    if rational(field(bound, "degrees", str, "bound"), "bound.degrees") != theta:
+        raise ClaimFailed("bound: degrees differs from threshold.degrees")
+    return Certificate(
+        cert, alpha, all_zero == "keep", theta,
+        rational(field(threshold, "tangent", str, "threshold"), "threshold.tangent"),
+        tuple(decimal(s, "bound.min_angle_degrees") for s in mins),
+        strings(field(bound, "limiting_cases", list, "bound"), "bound.limiting_cases"),
+        strings(field(bound, "limiting_configurations", list, "bound"),
+                "bound.limiting_configurations"),
+        [parse_config(c, n) for n, c in
+         enumerate(field(cert, "configurations", list, "certificate"))],
+        [parse_case(c, n) for n, c in enumerate(field(cert, "cases", list, "certificate"))])
+
+
+class Grid:
+    """Integer coordinates: every point, edge and segment end times one common ``D``
+    (exact, and much faster than Fractions)."""
+
+    def __init__(self, cert: Certificate):
+        den = cert.alpha.denominator
+        for c in cert.configurations:
+            for p in c.triangle + tuple(e for es in c.edges for e in es):
+                den = _lcm(den, p[0].denominator, p[1].denominator)
+        for k in cert.cases:
+            for v in k.vertices:
+                for p in (v.point, v.other or v.point):
+                    den = _lcm(den, p[0].denominator, p[1].denominator)
+        self.D = den * cert.alpha.denominator   # segment ends P + alpha e are multiples
+
+    def __call__(self, p) -> tuple[int, int]:
+        D = self.D
+        return p[0].numerator * (D // p[0].denominator), p[1].numerator * (D // p[1].denominator)
+
+    def strings(self, key) -> list:
+        """A key of integer vertex descriptors back as the id's lists of strings."""
+        return [[d[0], *(fmt(Fraction(x, self.D)) for x in d[1:])] for d in key]
+
+
 def expected_segment(v: Vertex, alpha: Fraction) -> tuple:
     P, O = v.point, v.other
     if v.kind == "fixed":
@@ -541,17 +616,165 @@ def rotations(key: tuple) -> tuple:
     return key, key[1:] + key[:1], key[2:] + key[:2]
 
 
+def index_cases(cert: Certificate, grid: Grid) -> dict:
+    """Check each case's order, id and segments (claims 1, 6); map key -> position.
+    A key is the tuple of integer descriptors ``(kind, x, y[, dx, dy])``, which order
+    exactly as the rationals do."""
+    index: dict = {}
+    for n, k in enumerate(cert.cases):
+        where = f"case {k.id}"
+        key = tuple((v.kind, *grid(v.point), *(grid(v.other) if v.other else ()))
+                    for v in k.vertices)
+        if key != min(rotations(key)):
+            raise ClaimFailed(f"{where}: vertices are not in the canonical rotation")
+        if k.id != "K" + short_hash([v.key for v in k.vertices]):
+            raise IdMismatch(f"{where}: id is not the hash of its vertices")
+        if key in index:
+            raise Duplicated(f"{where} appears twice")
+        index[key] = n
+        for m, v in enumerate(k.vertices):
+            if v.segment != expected_segment(v, cert.alpha):
+                raise ClaimFailed(f"{where} vertex {m} ({v.kind}): segment is not the one "
+                                  f"alpha and the vertex give")
+    return index
+
+
+def check_geometry(c: Config) -> None:
+    """A right triangle, counter-clockwise, right angle at vertex 0; at each vertex the
+    edges are sorted, distinct, non-zero and include the triangle's own two edges."""
+    T = c.triangle
+    u = (T[1][0] - T[0][0], T[1][1] - T[0][1])
+    w = (T[2][0] - T[0][0], T[2][1] - T[0][1])
+    if u[0] * w[1] - u[1] * w[0] <= 0 or u[0] * w[0] + u[1] * w[1] != 0:
+        raise ClaimFailed(f"configuration {c.id}: triangle is not counter-clockwise with "
+                          f"its right angle at vertex 0")
+    for i, es in enumerate(c.edges):
+        own = [(T[j][0] - T[i][0], T[j][1] - T[i][1]) for j in range(3) if j != i]
+        if list(es) != sorted(set(es)) or (0, 0) in es or any(e not in es for e in own):
+            raise ClaimFailed(f"configuration {c.id}: edges at vertex {i} are not sorted, "
+                              f"distinct, non-zero and including the triangle's own edges")
+
+
+def configuration_cases(c: Config, table: dict, index: dict, grid: Grid) -> set:
+    """Positions of the cases ``c`` produces over all sign patterns (claim 1)."""
+    Ts = [grid(p) for p in c.triangle]
+    Es = [[grid(e) for e in es] for es in c.edges]
+    found = set()
+    for signs, triangles in table.items():
+        for refs in triangles:
+            options = []
+            for ref in refs:
+                if ref[0] == "c":
+                    options.append([("cut", *Ts[ref[1]], *Ts[ref[2]])])
+                elif signs[ref[1]] != 0:
+                    options.append([("fixed", *Ts[ref[1]])])
+                else:
+                    options.append([("warp", *Ts[ref[1]], *e) for e in Es[ref[1]]])
+            for combo in itertools.product(*options):
+                key = min(rotations(combo))
+                n = index.get(key)
+                if n is None:
+                    strs = grid.strings(key)
+                    raise CaseMissing(f"configuration {c.id}, sign pattern "
+                                      f"{pattern_name(signs)}: triangle {strs} (case "
+                                      f"K{short_hash(strs)}) is not in the certificate")
+                found.add(n)
+    return found
+
+
 def corner_products(a, b, c):
     """``cross`` and the dot products at each vertex of the integer triangle ``abc``."""
-    def sub(p, q):
-        return p[0] - q[0], p[1] - q[1]
-
-    ab, ac, bc = sub(b, a), sub(c, a), sub(c, b)
+    ab = (b[0] - a[0], b[1] - a[1])
+    ac = (c[0] - a[0], c[1] - a[1])
+    bc = (c[0] - b[0], c[1] - b[1])
     cross = ab[0] * ac[1] - ab[1] * ac[0]
     dots = (ab[0] * ac[0] + ab[1] * ac[1],
             -(bc[0] * ab[0] + bc[1] * ab[1]),
             ac[0] * bc[0] + ac[1] * bc[1])
     return cross, dots
+
+
+def check_case(k: Case, cert: Certificate, grid: Grid) -> Fraction:
+    """Claims 2, 3 and 5 for one case; returns the cot of its smallest angle."""
+    where = f"case {k.id}"
+    t = cert.t
+    ends = [(grid(v.segment[0]), grid(v.segment[1])) for v in k.vertices]
+    for name, poly in lemma_polynomials(ends, t).items():
+        why = lemma_violation(poly)
+        if why:
+            raise ClaimFailed(f"{where}: endpoint lemma hypothesis fails for the {name}: {why}")
+    best = None
+    for corner in CORNERS:
+        cross, dots = corner_products(*(ends[m][corner[m]] for m in range(3)))
+        if cross <= 0:
+            raise ClaimFailed(f"{where}, corner {list(corner)}: not counter-clockwise")
+        for m, dot in enumerate(dots):
+            if t.denominator * cross - t.numerator * dot < 0:
+                raise ClaimFailed(f"{where}, corner {list(corner)}, vertex {m}: "
+                                  f"cross - t * dot < 0, the angle is below the bound")
+            if best is None or dot * best[0] > best[1] * cross:
+                best = (cross, dot, corner, m)
+    cross, dots = corner_products(*(ends[m][k.corner[m]] for m in range(3)))
+    if dots[k.vertex] * best[0] != best[1] * cross:
+        raise ClaimFailed(f"{where}: witness corner {list(k.corner)} vertex {k.vertex} is "
+                          f"not its smallest angle (corner {list(best[2])} vertex "
+                          f"{best[3]} is smaller)")
+    cot = Fraction(dots[k.vertex], cross)
+    if angle_enclosure(cot)[1] < cert.theta:
+        raise ClaimFailed(f"{where}: its smallest angle is below the bound "
+                          f"{show(cert.theta)} deg")
+    if not encloses(k.enclosure, cot):
+        raise ClaimFailed(f"{where}: witness enclosure [{show(k.enclosure[0])}, "
+                          f"{show(k.enclosure[1])}] deg does not contain its angle")
+    return cot
+
+
+def encloses(stated: tuple, cot: Fraction) -> bool:
+    """Whether ``[lo, hi]`` contains a rigorous enclosure of the angle with this cot
+    (20 digits first, 60 if that is not tight enough)."""
+    return any(stated[0] <= lo and hi <= stated[1]
+               for lo, hi in (angle_enclosure(cot, d) for d in (20, 60)))
+
+
+def check_extremes(cert: Certificate, found: list, cots: list) -> None:
+    """Worst cases, limiting cases and configurations, the global enclosure (claim 5)."""
+    by_id = {k.id: n for n, k in enumerate(cert.cases)}
+    worst = [max(cots[n] for n in f) for f in found]
+    for c, f, w in zip(cert.configurations, found, worst):
+        n = by_id.get(c.worst_case)
+        if n not in f or cots[n] != w:
+            raise ClaimFailed(f"configuration {c.id}: worst_case {c.worst_case} is not its "
+                              f"case with the smallest angle")
+    top = max(cots)
+    cases = {k.id for k, q in zip(cert.cases, cots) if q == top}
+    configs = {c.id for c, w in zip(cert.configurations, worst) if w == top}
+    for name, stated, true in (("limiting_cases", cert.limiting_cases, cases),
+                               ("limiting_configurations", cert.limiting_configurations,
+                                configs)):
+        if len(set(stated)) != len(stated) or set(stated) != true:
+            raise ClaimFailed(f"bound: {name} are not exactly those attaining the smallest "
+                              f"angle ({len(true)} of them, e.g. {min(true)})")
+    if not encloses(cert.min_angle, top):
+        raise ClaimFailed("bound: min_angle_degrees does not enclose the smallest angle")
+
+
+def check_counts_and_hash(cert: Certificate) -> str:
+    """Claim 6: the enumeration counts and the SHA-256; returns the hash."""
+    enum = cert.raw["enumeration"]
+    for name, value in (("configurations", len(cert.configurations)),
+                        ("cases", len(cert.cases))):
+        if field(enum, name, int, "enumeration") != value:
+            raise CountMismatch(f"enumeration: {name} is not {value}")
+    kinds: dict = {}
+    for c in cert.configurations:
+        kinds[c.kind] = kinds.get(c.kind, 0) + 1
+    if field(enum, "by_kind", dict, "enumeration") != kinds:
+        raise CountMismatch(f"enumeration: by_kind is not {kinds}")
+    body = {key: value for key, value in cert.raw.items() if key != "sha256"}
+    sha = hashlib.sha256(canonical_json(body)).hexdigest()
+    if sha != cert.raw["sha256"]:
+        raise HashMismatch(f"SHA-256 of the canonical JSON is {sha}, not the stated one")
+    return sha
 
 
 @dataclass(frozen=True)
@@ -563,204 +786,41 @@ class Summary:
     min_angle: tuple
 
 
-def check_certificate(cert) -> Summary:
-    """Check every claim of a parsed certificate; raise a CheckError naming the first
-    that fails, else return what was verified."""
-    if field(cert, "format", str, "certificate") != FORMAT:
-        raise FormatError(f"format is not {FORMAT!r}")
-    model = field(cert, "model", dict, "certificate")
-    alpha = rational(field(model, "alpha", str, "model"), "model.alpha")
-    if not 0 < alpha < Fraction(1, 2):
-        raise ClaimFailed(f"model: alpha = {fmt(alpha)} is not in (0, 1/2)")
-    all_zero = field(model, "all_zero", str, "model")
-    if all_zero not in ("drop", "keep") or field(model, "balance", str, "model") not in (
-            "corner", "edge"):
-        raise FormatError("model: all_zero must be drop/keep and balance corner/edge")
-    keep = all_zero == "keep"
-    threshold = field(cert, "threshold", dict, "certificate")
-    theta = rational(field(threshold, "degrees", str, "threshold"), "threshold.degrees")
-    t = rational(field(threshold, "tangent", str, "threshold"), "threshold.tangent")
-    bound = field(cert, "bound", dict, "certificate")
-    if rational(field(bound, "degrees", str, "bound"), "bound.degrees") != theta:
-        raise ClaimFailed("bound: degrees differs from threshold.degrees")
-    mins = sized(field(bound, "min_angle_degrees", list, "bound"), 2, "bound.min_angle_degrees")
-    min_lo, min_hi = (decimal(s, "bound.min_angle_degrees") for s in mins)
-    limiting_cases = field(bound, "limiting_cases", list, "bound")
-    limiting_configs = field(bound, "limiting_configurations", list, "bound")
-    enum = field(cert, "enumeration", dict, "certificate")
-    stated_sha = field(cert, "sha256", str, "certificate")
-    configs = [parse_config(c, n) for n, c in
-               enumerate(field(cert, "configurations", list, "certificate"))]
-    cases = [parse_case(c, n) for n, c in enumerate(field(cert, "cases", list, "certificate"))]
-
-    # Integer coordinates: every point, edge and segment end times one common D.
-    den = alpha.denominator
-    for c in configs:
-        for p in c.triangle + tuple(e for es in c.edges for e in es):
-            den = _lcm(den, p[0].denominator, p[1].denominator)
-    for k in cases:
-        for v in k.vertices:
-            for p in (v.point, v.other or v.point):
-                den = _lcm(den, p[0].denominator, p[1].denominator)
-    D = den * alpha.denominator
-
-    def scaled(p):
-        return p[0].numerator * (D // p[0].denominator), p[1].numerator * (D // p[1].denominator)
-
-    # Cases: canonical order, id, segments (claims 1 and 6).
-    index: dict = {}
-    by_id: dict = {}
-    for n, k in enumerate(cases):
-        where = f"case {k.id}"
-        key = tuple((v.kind, *scaled(v.point), *(scaled(v.other) if v.other else ()))
-                    for v in k.vertices)
-        if key != min(rotations(key)):
-            raise ClaimFailed(f"{where}: vertices are not in the canonical rotation")
-        if k.id != "K" + short_hash([v.key for v in k.vertices]):
-            raise IdMismatch(f"{where}: id is not the hash of its vertices")
-        if key in index:
-            raise Duplicated(f"{where} appears twice")
-        index[key] = n
-        by_id[k.id] = n
-        for m, v in enumerate(k.vertices):
-            if v.segment != expected_segment(v, alpha):
-                raise ClaimFailed(f"{where} vertex {m} ({v.kind}): segment is not the one "
-                                  f"alpha and the vertex give")
-
-    # Configurations: id, geometry, every sign pattern's cases present (claims 1 and 6).
-    table = {s: stencil(s, keep) for s in PATTERNS if keep or s != (0, 0, 0)}
-    used = [[] for _ in cases]
-    config_cases: list = []
-    seen_configs: set = set()
-    for c in configs:
-        where = f"configuration {c.id}"
+def check_certificate(obj) -> Summary:
+    """Check every claim of a certificate (the parsed JSON); raise a CheckError naming
+    the first that fails, else return what was verified."""
+    cert = parse(obj)
+    if not 0 < cert.alpha < Fraction(1, 2):
+        raise ClaimFailed(f"model: alpha = {fmt(cert.alpha)} is not in (0, 1/2)")
+    grid = Grid(cert)
+    index = index_cases(cert, grid)
+    table = {s: stencil(s, cert.keep_all_zero) for s in PATTERNS
+             if cert.keep_all_zero or s != (0, 0, 0)}
+    found, used, ids = [], set(), set()
+    for c in cert.configurations:
         if c.id != "C" + short_hash(c.raw):
-            raise IdMismatch(f"{where}: id is not the hash of its triangle and edges")
-        if c.id in seen_configs:
-            raise Duplicated(f"{where} appears twice")
-        seen_configs.add(c.id)
-        T = c.triangle
-        u = (T[1][0] - T[0][0], T[1][1] - T[0][1])
-        w = (T[2][0] - T[0][0], T[2][1] - T[0][1])
-        if u[0] * w[1] - u[1] * w[0] <= 0 or u[0] * w[0] + u[1] * w[1] != 0:
-            raise ClaimFailed(f"{where}: triangle is not counter-clockwise with its right "
-                              f"angle at vertex 0")
-        for i, es in enumerate(c.edges):
-            own = [(T[j][0] - T[i][0], T[j][1] - T[i][1]) for j in range(3) if j != i]
-            if list(es) != sorted(set(es)) or (0, 0) in es or any(e not in es for e in own):
-                raise ClaimFailed(f"{where}: edges at vertex {i} are not sorted, distinct, "
-                                  f"non-zero and including the triangle's own edges")
-        Ts = [scaled(p) for p in T]
-        Es = [[scaled(e) for e in es] for es in c.edges]
-        found = set()
-        for signs, triangles in table.items():
-            for refs in triangles:
-                options = []
-                for ref in refs:
-                    if ref[0] == "c":
-                        options.append([("cut", *Ts[ref[1]], *Ts[ref[2]])])
-                    elif signs[ref[1]] != 0:
-                        options.append([("fixed", *Ts[ref[1]])])
-                    else:
-                        options.append([("warp", *Ts[ref[1]], *e) for e in Es[ref[1]]])
-                for combo in itertools.product(*options):
-                    key = min(rotations(combo))
-                    n = index.get(key)
-                    if n is None:
-                        strs = [[d[0], *(fmt(Fraction(x, D)) for x in d[1:])] for d in key]
-                        raise CaseMissing(f"{where}, sign pattern {pattern_name(signs)}: "
-                                          f"triangle {strs} (case K{short_hash(strs)}) "
-                                          f"is not in the certificate")
-                    found.add(n)
-        if len(found) != c.cases:
-            raise CountMismatch(f"{where}: produces {len(found)} cases, states {c.cases}")
-        for n in found:
-            used[n].append(len(config_cases))
-        config_cases.append(found)
-    for n, k in enumerate(cases):
-        if not used[n]:
+            raise IdMismatch(f"configuration {c.id}: id is not the hash of its triangle "
+                             f"and edges")
+        if c.id in ids:
+            raise Duplicated(f"configuration {c.id} appears twice")
+        ids.add(c.id)
+        check_geometry(c)
+        f = configuration_cases(c, table, index, grid)
+        if len(f) != c.cases:
+            raise CountMismatch(f"configuration {c.id}: produces {len(f)} cases, states "
+                                f"{c.cases}")
+        found.append(f)
+        used |= f
+    for n, k in enumerate(cert.cases):
+        if n not in used:
             raise CaseUnused(f"case {k.id}: no configuration produces it")
-
-    # Every case: corners, lemma, witness (claims 2, 3, 5).
-    cots = []
-    for k in cases:
-        where = f"case {k.id}"
-        ends = [(scaled(v.segment[0]), scaled(v.segment[1])) for v in k.vertices]
-        for name, poly in lemma_polynomials(ends, t).items():
-            why = lemma_violation(poly)
-            if why:
-                raise ClaimFailed(f"{where}: endpoint lemma hypothesis fails for the {name}: "
-                                  f"{why}")
-        best = None
-        for corner in CORNERS:
-            cross, dots = corner_products(*(ends[m][corner[m]] for m in range(3)))
-            if cross <= 0:
-                raise ClaimFailed(f"{where}, corner {list(corner)}: not counter-clockwise")
-            for m, dot in enumerate(dots):
-                if t.denominator * cross - t.numerator * dot < 0:
-                    raise ClaimFailed(f"{where}, corner {list(corner)}, vertex {m}: "
-                                      f"cross - t * dot < 0, angle below the bound")
-                if best is None or dot * best[0] > best[1] * cross:
-                    best = (cross, dot, corner, m)
-        cross, dots = corner_products(*(ends[m][k.corner[m]] for m in range(3)))
-        if dots[k.vertex] * best[0] != best[1] * cross:
-            raise ClaimFailed(f"{where}: witness corner {list(k.corner)} vertex {k.vertex} is "
-                              f"not its smallest angle (corner {list(best[2])} vertex "
-                              f"{best[3]} is smaller)")
-        cot = Fraction(dots[k.vertex], cross)
-        lo, hi = angle_enclosure(cot)
-        if hi < theta:
-            raise ClaimFailed(f"{where}: its smallest angle is below the bound "
-                              f"{show(theta)} deg")
-        if not (k.enclosure[0] <= lo and hi <= k.enclosure[1]):
-            lo, hi = angle_enclosure(cot, 60)
-            if not (k.enclosure[0] <= lo and hi <= k.enclosure[1]):
-                raise ClaimFailed(f"{where}: witness enclosure [{show(k.enclosure[0])}, "
-                                  f"{show(k.enclosure[1])}] does not contain its angle "
-                                  f"[{show(_outward(lo, hi, 10)[0])}, "
-                                  f"{show(_outward(lo, hi, 10)[1])}]")
-        cots.append(cot)
-
-    # Worst cases and the limiting cases (claim 5).
-    for c, found in zip(configs, config_cases):
-        worst = max(cots[n] for n in found)
-        n = by_id.get(c.worst_case)
-        if n not in found or cots[n] != worst:
-            raise ClaimFailed(f"configuration {c.id}: worst_case {c.worst_case} is not its "
-                              f"case with the smallest angle")
-    top = max(cots)
-    limiting = {cases[n].id for n, q in enumerate(cots) if q == top}
-    if len(set(limiting_cases)) != len(limiting_cases) or set(limiting_cases) != limiting:
-        raise ClaimFailed(f"bound: limiting_cases are not the cases attaining the minimum "
-                          f"(those are {sorted(limiting)})")
-    limiting_c = {c.id for c, found in zip(configs, config_cases)
-                  if max(cots[n] for n in found) == top}
-    if len(set(limiting_configs)) != len(limiting_configs) or set(limiting_configs) != limiting_c:
-        raise ClaimFailed("bound: limiting_configurations are not the configurations whose "
-                          "worst case attains the minimum")
-    lo, hi = angle_enclosure(top, 60)
-    if not (min_lo <= lo and hi <= min_hi):
-        raise ClaimFailed("bound: min_angle_degrees does not enclose the smallest angle")
-
-    # The tangent (claim 4).
-    if not tangent_covers(t, theta):
-        raise ClaimFailed(f"threshold: tangent {fmt(t)} is not shown to be >= "
-                          f"tan({show(theta)} deg)")
-
-    # Counts and hash (claim 6).
-    for name, value in (("configurations", len(configs)), ("cases", len(cases))):
-        if field(enum, name, int, "enumeration") != value:
-            raise CountMismatch(f"enumeration: {name} is not {value}")
-    kinds: dict = {}
-    for c in configs:
-        kinds[c.kind] = kinds.get(c.kind, 0) + 1
-    if field(enum, "by_kind", dict, "enumeration") != kinds:
-        raise CountMismatch(f"enumeration: by_kind is not {kinds}")
-    body = {key: value for key, value in cert.items() if key != "sha256"}
-    sha = hashlib.sha256(canonical_json(body)).hexdigest()
-    if sha != stated_sha:
-        raise HashMismatch(f"SHA-256 of the canonical JSON is {sha}, not the stated one")
-    return Summary(sha, len(configs), len(cases), theta, (min_lo, min_hi))
+    cots = [check_case(k, cert, grid) for k in cert.cases]
+    check_extremes(cert, found, cots)
+    if not tangent_covers(cert.t, cert.theta):
+        raise ClaimFailed(f"threshold: tangent {fmt(cert.t)} is not shown to be >= "
+                          f"tan({show(cert.theta)} deg)")
+    sha = check_counts_and_hash(cert)
+    return Summary(sha, len(cert.configurations), len(cert.cases), cert.theta, cert.min_angle)
 
 
 def check_file(path: str) -> Summary:

@@ -57,8 +57,16 @@ def edges_at(q: Square, state: str, v, leaves) -> frozenset:
     """Background edges of leaf ``q`` (in fill ``state``) incident to point ``v``,
     as vectors from ``v``.  Empty when ``v`` is not a vertex of ``q``'s fill."""
     c = q.corners()
-    h = q.s // 2
     out = set()
+    if v == q.centre():
+        if state != SPLIT:
+            return frozenset()
+        for side in range(4):
+            a, b = c[side], c[(side + 1) % 4]
+            out.add((a[0] - v[0], a[1] - v[1]))
+            if side_status(q, side, leaves):
+                out.add(((a[0] + b[0]) // 2 - v[0], (a[1] + b[1]) // 2 - v[1]))
+        return frozenset(out)
     if v in c:
         i = c.index(v)
         for side, nxt in ((i, c[(i + 1) % 4]), ((i + 3) % 4, c[(i + 3) % 4])):
