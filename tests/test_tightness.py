@@ -1,0 +1,124 @@
+"""Tightness: the certified bound is the algorithm's true worst case, not only a safe one.
+
+From a certificate's limiting case we build a concrete input that the real mesher turns
+into a triangle within 0.01 degrees of the certified bound.
+
+The limiting case at the paper's alpha (and the improving family at the best alpha) is
+a side triangle ``(centre, (0,0), (1,0))`` of a split leaf ``L = [0,1]^2`` whose left
+neighbour is twice as large: vertex ``(0,0)`` warps along the big leaf's centre edge to
+``(0,0) + (alpha - eps) (-1, 1)``, vertex ``(1,0)`` stays inside, the centre is outside and
+the cut point of edge ``(1,0) -> centre`` lies at the fraction ``alpha`` from ``(1,0)``.
+
+The quadtree is forced by one selected point; the cut function is the piecewise-linear
+interpolant of chosen vertex values on the background triangulation (continuous, and
+linear along every background edge, so each cut point is where the values put it).
+"""
+from __future__ import annotations
+
+import json
+from fractions import Fraction
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import mesher
+
+CERTS = Path(__file__).resolve().parent.parent / "certificates"
+LIMITING_KEY = [["cut", "1", "0", "1/2", "1/2"], ["warp", "0", "0", "-1", "1"], ["fixed", "1", "0"]]
+
+
+def _rotations(key):
+    return [key[k:] + key[:k] for k in range(3)]
+
+
+def _certificates_with_this_limit():
+    """Certificates in which the constructed case is within 0.01 deg of the bound (it is
+    the limiting case, or ties with it up to the alpha bisection's tolerance)."""
+    out = []
+    for path in sorted(CERTS.glob("*-alpha-*.json")):
+        cert = json.loads(path.read_text())
+        bound = Fraction(cert["bound"]["degrees"])
+        for case in cert["cases"]:
+            key = [[v["kind"], *v["point"], *(v.get("edge") or v.get("to") or [])]
+                   for v in case["vertices"]]
+            if any(r == LIMITING_KEY for r in _rotations(key)):
+                if Fraction(case["witness"]["angle_degrees"][1]) - bound < Fraction(1, 100):
+                    out.append((path.name, cert, case))
+    return out
+
+
+def piecewise_linear(points, triangles, values):
+    """The continuous function that is linear on every triangle with the given vertex
+    values (positive outside the triangulation)."""
+    from matplotlib.tri import LinearTriInterpolator, Triangulation
+
+    interp = LinearTriInterpolator(Triangulation(points[:, 0], points[:, 1], triangles), values)
+
+    def f(x, y):
+        z = interp(np.asarray(x, float), np.asarray(y, float))
+        return np.ma.filled(z, 1.0)
+
+    return f
+
+
+def realise(alpha: float, eps: float = 1e-9, balance: str = "corner", keep: bool = False):
+    """Mesh the construction; returns the mesh and the output triangle at the corner."""
+    bbox, h_min, pts = (-2.0, -2.0, 2.0, 2.0), 0.5, np.array([[1.25, 0.25]])
+    probe = mesher.mesh(lambda x, y: np.full_like(np.asarray(x, float), -1.0), bbox, h_min,
+                        alpha=alpha, points=pts, balance=balance)
+    P, T = np.asarray(probe.background_points), np.asarray(probe.background_triangles)
+
+    def vid(x, y):
+        hit = np.flatnonzero((P[:, 0] == x) & (P[:, 1] == y))
+        assert hit.size == 1, f"no background vertex at {(x, y)}"
+        return hit[0]
+
+    values = -np.ones(len(P))
+    a0 = -1.2
+    values[vid(0.0, 0.0)] = a0
+    values[vid(-1.0, 1.0)] = -a0 / (alpha - eps) + a0        # root at alpha - eps from (0,0)
+    values[vid(0.5, 0.5)] = 1.0 / (alpha + eps) - 1.0        # root at alpha + eps from (1,0)
+    m = mesher.mesh(piecewise_linear(P, T, values), bbox, h_min, alpha=alpha, points=pts,
+                    balance=balance, keep_all_zero=keep)
+    return m
+
+
+def test_the_construction_has_the_intended_background():
+    m = realise(0.309017)
+    leaves = {(float(x), float(y), float(s)) for x, y, s in _leaf_boxes(m)}
+    assert (0.0, 0.0, 1.0) in leaves and (-2.0, 0.0, 2.0) in leaves
+    P = np.asarray(m.background_points)
+    moved = np.asarray(m.warped)
+    (k,) = np.flatnonzero((P[:, 0] == 0) & (P[:, 1] == 0))
+    assert moved[k], "vertex (0,0) must warp along the big leaf's centre edge"
+    np.testing.assert_allclose(m.warped_points[k], [-(0.309017 - 1e-9), 0.309017 - 1e-9],
+                               atol=1e-9)
+
+
+def _leaf_boxes(m):
+    """Leaves as (x, y, side) in world units (see mesher.quadtree for the indexing)."""
+    t = m.tree
+    side = t.unit * 2.0 ** (t.depth + 1 - np.asarray(t.level))
+    x = t.origin[0] + np.asarray(t.i) * side
+    y = t.origin[1] + np.asarray(t.j) * side
+    return zip(x, y, side)
+
+
+@pytest.mark.parametrize("name,cert,case", _certificates_with_this_limit(),
+                         ids=lambda v: v if isinstance(v, str) else "")
+def test_certified_bound_is_approached(name, cert, case):
+    alpha = float(Fraction(cert["model"]["alpha"]))
+    bound = float(Fraction(cert["bound"]["degrees"]))
+    lo = float(case["witness"]["angle_degrees"][0])
+    m = realise(alpha, balance=cert["model"]["balance"], keep=cert["model"]["all_zero"] == "keep")
+    smallest = float(m.angles().min())
+    print(f"{name}: certified {bound:.6f} deg, witness {lo:.9f}, mesher {smallest:.9f}, "
+          f"gap {smallest - bound:.2e} deg")
+    assert smallest >= bound - 1e-9
+    assert smallest - bound < 0.01
+
+
+def test_the_paper_alpha_is_limited_by_this_case():
+    names = {name for name, _, _ in _certificates_with_this_limit()}
+    assert {"corner-drop-alpha-0.309017.json", "edge-drop-alpha-0.309017.json"} <= names
