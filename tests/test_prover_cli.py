@@ -1,0 +1,65 @@
+"""The prover's command line: answers and bad input (exit 2, one line, no traceback)."""
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from prover.cli import main
+
+GOOD = {"triangle": [[0, 0], [1, 0], [0, 1]],
+        "edges": [[[1, 0], [0, 1]], [[-1, 0], [-1, 1]], [[0, -1], [1, -1]]]}
+
+
+def _write(tmp_path, obj, text=None):
+    p = tmp_path / "c.json"
+    p.write_text(text if text is not None else json.dumps(obj))
+    return str(p)
+
+
+def test_covers_yes_and_no(tmp_path, capsys):
+    assert main(["covers", _write(tmp_path, [GOOD])]) == 0
+    bad = json.loads(json.dumps(GOOD))
+    bad["edges"][0].append([5, 5])
+    assert main(["covers", _write(tmp_path, [GOOD, bad])]) == 1
+    out = capsys.readouterr().out
+    assert "uncovered configuration 1" in out and "1 of 2" in out
+
+
+def test_covers_any_orientation_and_vertex_order(tmp_path):
+    turned = {"triangle": [[1, 1], [1, 0], [0, 1]],     # reflected, clockwise order
+              "edges": [[[0, -1], [-1, 0]], [[0, 1], [-1, 1]], [[1, 0], [1, -1]]]}
+    assert main(["covers", _write(tmp_path, [turned])]) == 0
+
+
+@pytest.mark.parametrize("text,needle", [
+    ("[{", "not valid JSON"),
+    ('{"triangle": []}', "JSON list"),
+    ('[{"triangle": [[0,0],[1,0],[0,1]]}]', "'triangle' and 'edges'"),
+    ('[{"triangle": [[0,0],[0.3,0],[0,1]], "edges": [[],[],[]]}]', "multiple of 1/8"),
+    ('[{"triangle": [[0,0],[1,0],[2,0]], "edges": [[],[],[]]}]', "degenerate"),
+    ('[{"triangle": [[0,0],["x",0],[0,1]], "edges": [[],[],[]]}]', "not a number"),
+])
+def test_covers_bad_input(tmp_path, capsys, text, needle):
+    assert main(["covers", _write(tmp_path, None, text)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and needle in err[0] and "Traceback" not in err[0]
+
+
+def test_covers_missing_file(tmp_path, capsys):
+    assert main(["covers", str(tmp_path / "nope.json")]) == 2
+    assert "cannot read" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("argv", [["bound", "0.5"], ["bound", "abc"], ["bound", "-0.1"],
+                                  ["bound", "0.3", "--balance", "diagonal"], ["nonsense"]])
+def test_bad_arguments_exit_2(argv, capsys):
+    assert main(argv) == 2
+    assert "Traceback" not in capsys.readouterr().err
+
+
+def test_bound_command(capsys):
+    assert main(["bound", "0.309017"]) == 0
+    assert ">= 5.659893 deg" in capsys.readouterr().out
+    assert main(["bound", "0.45"]) == 0
+    assert "no positive bound" in capsys.readouterr().out
