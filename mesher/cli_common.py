@@ -56,6 +56,7 @@ def certified_bound(alpha: float, balance: str, keep_all_zero: bool) -> tuple[st
         b = bound_for(alpha, balance=balance, keep_all_zero=keep_all_zero)
     except NotImplementedError:
         return "bound: n/a", None
-    if b is None:
+    if b is None or b.degrees is None:
         return "bound: none (no positive bound certified for this alpha)", None
-    return f"bound: {b.degrees:.4f}°", float(b.degrees)
+    # theta has six decimals exactly; never print it rounded up
+    return f"certified bound: {b.degrees:.6f}°", float(b.degrees)
