@@ -154,10 +154,6 @@ def _lcm(*ns: int) -> int:
     return out
 
 
-def _pi_series_digits(digits: int) -> int:
-    return digits + 3  # 16 atan(1/5): the factor 16 costs about 1.2 digits
-
-
 def atan_series(x: Fraction, digits: int) -> tuple[Fraction, Fraction]:
     """Bounds of ``atan(x)`` for ``0 <= x <= 1/2``: partial sums of
     ``x - x^3/3 + x^5/5 - ...``, whose terms alternate and decrease, so the error is at
@@ -178,8 +174,8 @@ def atan_series(x: Fraction, digits: int) -> tuple[Fraction, Fraction]:
 @lru_cache(maxsize=None)
 def pi_bounds(digits: int = 40) -> tuple[Fraction, Fraction]:
     """Bounds of pi by Machin's formula ``16 atan(1/5) - 4 atan(1/239)``."""
-    a_lo, a_hi = atan_series(Fraction(1, 5), _pi_series_digits(digits))
-    b_lo, b_hi = atan_series(Fraction(1, 239), _pi_series_digits(digits))
+    a_lo, a_hi = atan_series(Fraction(1, 5), digits + 2)     # the factor 16 costs
+    b_lo, b_hi = atan_series(Fraction(1, 239), digits + 2)   # about 1.2 digits
     return 16 * a_lo - 4 * b_hi, 16 * a_hi - 4 * b_lo
 
 
@@ -565,6 +561,8 @@ def parse(cert) -> Certificate:
     theta = rational(field(threshold, "degrees", str, "threshold"), "threshold.degrees")
     if rational(field(bound, "degrees", str, "bound"), "bound.degrees") != theta:
         raise ClaimFailed("bound: degrees differs from threshold.degrees")
+    if "degrees_decimal" in bound and decimal(bound["degrees_decimal"], "bound") != theta:
+        raise ClaimFailed("bound: degrees_decimal differs from degrees")
     return Certificate(
         cert, alpha, all_zero == "keep", theta,
         rational(field(threshold, "tangent", str, "threshold"), "threshold.tangent"),
@@ -617,9 +615,9 @@ def rotations(key: tuple) -> tuple:
 
 
 def index_cases(cert: Certificate, grid: Grid) -> dict:
-    """Check each case's order, id and segments (claims 1, 6); map key -> position.
-    A key is the tuple of integer descriptors ``(kind, x, y[, dx, dy])``, which order
-    exactly as the rationals do."""
+    """Check each case's order, id and segments (claims 1, 6); map each rotation of each
+    case's key to the case's position.  A key is the tuple of integer descriptors
+    ``(kind, x, y[, dx, dy])``, which order exactly as the rationals do."""
     index: dict = {}
     for n, k in enumerate(cert.cases):
         where = f"case {k.id}"
@@ -636,21 +634,22 @@ def index_cases(cert: Certificate, grid: Grid) -> dict:
             if v.segment != expected_segment(v, cert.alpha):
                 raise ClaimFailed(f"{where} vertex {m} ({v.kind}): segment is not the one "
                                   f"alpha and the vertex give")
-    return index
+    return {r: n for key, n in index.items() for r in rotations(key)}
 
 
-def check_geometry(c: Config) -> None:
+def check_geometry(c: Config, grid: Grid) -> None:
     """A right triangle, counter-clockwise, right angle at vertex 0; at each vertex the
     edges are sorted, distinct, non-zero and include the triangle's own two edges."""
-    T = c.triangle
+    T = [grid(p) for p in c.triangle]
     u = (T[1][0] - T[0][0], T[1][1] - T[0][1])
     w = (T[2][0] - T[0][0], T[2][1] - T[0][1])
     if u[0] * w[1] - u[1] * w[0] <= 0 or u[0] * w[0] + u[1] * w[1] != 0:
         raise ClaimFailed(f"configuration {c.id}: triangle is not counter-clockwise with "
                           f"its right angle at vertex 0")
     for i, es in enumerate(c.edges):
+        es = [grid(e) for e in es]
         own = [(T[j][0] - T[i][0], T[j][1] - T[i][1]) for j in range(3) if j != i]
-        if list(es) != sorted(set(es)) or (0, 0) in es or any(e not in es for e in own):
+        if es != sorted(set(es)) or (0, 0) in es or any(e not in es for e in own):
             raise ClaimFailed(f"configuration {c.id}: edges at vertex {i} are not sorted, "
                               f"distinct, non-zero and including the triangle's own edges")
 
@@ -671,10 +670,9 @@ def configuration_cases(c: Config, table: dict, index: dict, grid: Grid) -> set:
                 else:
                     options.append([("warp", *Ts[ref[1]], *e) for e in Es[ref[1]]])
             for combo in itertools.product(*options):
-                key = min(rotations(combo))
-                n = index.get(key)
+                n = index.get(combo)
                 if n is None:
-                    strs = grid.strings(key)
+                    strs = grid.strings(min(rotations(combo)))
                     raise CaseMissing(f"configuration {c.id}, sign pattern "
                                       f"{pattern_name(signs)}: triangle {strs} (case "
                                       f"K{short_hash(strs)}) is not in the certificate")
@@ -739,14 +737,16 @@ def encloses(stated: tuple, cot: Fraction) -> bool:
 def check_extremes(cert: Certificate, found: list, cots: list) -> None:
     """Worst cases, limiting cases and configurations, the global enclosure (claim 5)."""
     by_id = {k.id: n for n, k in enumerate(cert.cases)}
-    worst = [max(cots[n] for n in f) for f in found]
+    order = {q: r for r, q in enumerate(sorted(set(cots)))}   # compare ranks, not Fractions
+    rank = [order[q] for q in cots]
+    worst = [max(rank[n] for n in f) for f in found]
     for c, f, w in zip(cert.configurations, found, worst):
         n = by_id.get(c.worst_case)
-        if n not in f or cots[n] != w:
+        if n not in f or rank[n] != w:
             raise ClaimFailed(f"configuration {c.id}: worst_case {c.worst_case} is not its "
                               f"case with the smallest angle")
-    top = max(cots)
-    cases = {k.id for k, q in zip(cert.cases, cots) if q == top}
+    top = len(order) - 1
+    cases = {k.id for k, r in zip(cert.cases, rank) if r == top}
     configs = {c.id for c, w in zip(cert.configurations, worst) if w == top}
     for name, stated, true in (("limiting_cases", cert.limiting_cases, cases),
                                ("limiting_configurations", cert.limiting_configurations,
@@ -754,6 +754,7 @@ def check_extremes(cert: Certificate, found: list, cots: list) -> None:
         if len(set(stated)) != len(stated) or set(stated) != true:
             raise ClaimFailed(f"bound: {name} are not exactly those attaining the smallest "
                               f"angle ({len(true)} of them, e.g. {min(true)})")
+    top = max(cots)
     if not encloses(cert.min_angle, top):
         raise ClaimFailed("bound: min_angle_degrees does not enclose the smallest angle")
 
@@ -790,6 +791,8 @@ def check_certificate(obj) -> Summary:
     """Check every claim of a certificate (the parsed JSON); raise a CheckError naming
     the first that fails, else return what was verified."""
     cert = parse(obj)
+    if not cert.configurations or not cert.cases:
+        raise ClaimFailed("the certificate lists no configurations or no cases")
     if not 0 < cert.alpha < Fraction(1, 2):
         raise ClaimFailed(f"model: alpha = {fmt(cert.alpha)} is not in (0, 1/2)")
     grid = Grid(cert)
@@ -804,7 +807,7 @@ def check_certificate(obj) -> Summary:
         if c.id in ids:
             raise Duplicated(f"configuration {c.id} appears twice")
         ids.add(c.id)
-        check_geometry(c)
+        check_geometry(c, grid)
         f = configuration_cases(c, table, index, grid)
         if len(f) != c.cases:
             raise CountMismatch(f"configuration {c.id}: produces {len(f)} cases, states "
@@ -851,6 +854,9 @@ def main(argv=None) -> int:
         except CheckError as exc:
             print(f"FAILED {path}: {exc}")
             status = max(status, 1)
+        except (TypeError, ValueError, KeyError, IndexError, ArithmeticError) as exc:
+            print(f"ERROR {path}: unexpected content ({type(exc).__name__}: {exc})")
+            status = 2
         else:
             print(report(path, summary))
     return status

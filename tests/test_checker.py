@@ -1,0 +1,578 @@
+"""Tests of the certificate checker ``certificates/check.py``.
+
+The checker is loaded from its file (it is a stand-alone script).  Its pieces are tested
+against known values and obviously-correct models; whole certificates are tested on the
+smallest committed certificate (VERIFIED) and on tampered copies written to a temporary
+directory, which must be rejected with a message naming what was changed.
+
+Tampered copies are made from a *trimmed* certificate: the committed one restricted to
+its ``leg`` configurations and the cases they use, with counts, limiting cases and hash
+recomputed.  It is a smaller valid certificate in its own right, so each test changes
+exactly one thing on a baseline that verifies.
+"""
+from __future__ import annotations
+
+import ast
+import copy
+import hashlib
+import importlib.util
+import itertools
+import json
+import math
+import random
+import sys
+from fractions import Fraction as F
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+CHECK_PY = ROOT / "certificates" / "check.py"
+_spec = importlib.util.spec_from_file_location("certificate_check", CHECK_PY)
+check = importlib.util.module_from_spec(_spec)
+sys.modules[_spec.name] = check          # dataclasses look their module up
+_spec.loader.exec_module(check)
+
+CERTIFICATES = sorted((ROOT / "certificates").glob("*.json"), key=lambda p: p.stat().st_size)
+needs_certificate = pytest.mark.skipif(not CERTIFICATES, reason="no committed certificate")
+
+
+# ----------------------------------------------------------------------- helpers
+
+def rehash(cert: dict) -> dict:
+    body = {k: v for k, v in cert.items() if k != "sha256"}
+    cert["sha256"] = hashlib.sha256(check.canonical_json(body)).hexdigest()
+    return cert
+
+
+def run(tmp_path, cert, capsys, name="cert.json"):
+    """Write ``cert`` (a dict, or raw text) and run the checker's main on it."""
+    path = tmp_path / name
+    path.write_text(cert if isinstance(cert, str) else json.dumps(cert))
+    code = check.main([str(path)])
+    return code, capsys.readouterr().out
+
+
+def trimmed(cert: dict) -> dict:
+    """``cert`` restricted to its leg configurations: a smaller valid certificate."""
+    parsed = check.parse(cert)
+    grid = check.Grid(parsed)
+    index = check.index_cases(parsed, grid)
+    table = {s: check.stencil(s, parsed.keep_all_zero) for s in check.PATTERNS
+             if parsed.keep_all_zero or s != (0, 0, 0)}
+    keep = [n for n, c in enumerate(parsed.configurations) if c.kind == "leg"]
+    used = set()
+    for n in keep:
+        used |= check.configuration_cases(parsed.configurations[n], table, index, grid)
+    used = sorted(used)
+    cots = {parsed.cases[n].id: check.check_case(parsed.cases[n], parsed, grid) for n in used}
+    top = max(cots.values())
+    out = copy.deepcopy(cert)
+    out["configurations"] = [cert["configurations"][n] for n in keep]
+    out["cases"] = [cert["cases"][n] for n in used]
+    limiting = sorted(k for k, q in cots.items() if q == top)
+    out["bound"]["limiting_cases"] = limiting
+    out["bound"]["limiting_configurations"] = sorted(
+        c["id"] for c in out["configurations"] if cots[c["worst_case"]] == top)
+    first = next(k for k in out["cases"] if k["id"] == limiting[0])
+    out["bound"]["min_angle_degrees"] = first["witness"]["angle_degrees"]
+    out["enumeration"].update(configurations=len(keep), cases=len(used),
+                              by_kind={"leg": len(keep)})
+    return rehash(out)
+
+
+@pytest.fixture(scope="module")
+def real_text():
+    if not CERTIFICATES:
+        pytest.skip("no committed certificate")
+    return CERTIFICATES[0].read_text()
+
+
+@pytest.fixture(scope="module")
+def base_text(real_text):
+    return json.dumps(trimmed(json.loads(real_text)))
+
+
+@pytest.fixture
+def base(base_text):
+    return json.loads(base_text)
+
+
+def fails(cert, kind, *names, recompute=True):
+    """The checker rejects ``cert`` with a ``kind`` error whose message names ``names``."""
+    if recompute:
+        rehash(cert)
+    with pytest.raises(kind) as info:
+        check.check_certificate(cert)
+    for name in names:
+        assert name in str(info.value), str(info.value)
+    return str(info.value)
+
+
+# ------------------------------------------------------------ independence / style
+
+def test_imports_only_the_standard_library():
+    tree = ast.parse(CHECK_PY.read_text())
+    names = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            names |= {a.name.split(".")[0] for a in node.names}
+        elif isinstance(node, ast.ImportFrom):
+            assert node.level == 0, "relative import"
+            names.add(node.module.split(".")[0])
+    assert names, "no imports found"
+    assert not names & {"prover", "mesher", "numpy", "mpmath", "sympy", "math"}
+    assert names <= set(sys.stdlib_module_names)
+
+
+def test_no_floating_point_and_no_assert_or_exit_outside_main():
+    tree = ast.parse(CHECK_PY.read_text())
+    for node in ast.walk(tree):
+        assert not (isinstance(node, ast.Constant) and isinstance(node.value, float))
+        assert not (isinstance(node, ast.Name) and node.id == "float")
+        assert not isinstance(node, ast.Assert)
+    funcs = {n.name: n for n in tree.body if isinstance(n, ast.FunctionDef)}
+    for name, fn in funcs.items():
+        if name == "main":
+            continue
+        for node in ast.walk(fn):
+            if isinstance(node, ast.Call) and isinstance(node.func, ast.Name):
+                assert node.func.id != "print", f"{name} prints"
+            if isinstance(node, ast.Attribute):
+                assert node.attr != "exit", f"{name} exits"
+
+
+# ------------------------------------------------------------ rational arctan and pi
+
+PI_DIGITS = "3.14159265358979323846264338327950288419716939937510"
+ATAN_HALF = "0.46364760900080611621425623146121440202853705428612"
+
+
+def digits(s: str) -> F:
+    whole, frac = s.split(".")
+    return F(int(whole + frac), 10 ** len(frac))
+
+
+def test_pi_bounds_enclose_pi_tightly():
+    lo, hi = check.pi_bounds(45)
+    pi = digits(PI_DIGITS)
+    assert lo <= pi + F(1, 10 ** 49) and pi - F(1, 10 ** 49) <= hi
+    assert hi - lo < F(1, 10 ** 44)
+
+
+@pytest.mark.parametrize("x, value", [
+    (F(1, 2), ATAN_HALF),
+    (F(1), "0.78539816339744830961566084581987572104929234984378"),      # pi / 4
+    (F(-1, 3), "-0.32175055439664219340140461435866131902075529555766"),
+    (F(2), "1.1071487177940905030170654601785370400700476454014"),
+    (F(7, 8), "0.71882999962162450541701415152590465395141912001832"),
+])
+def test_atan_bounds_against_known_values(x, value):
+    lo, hi = check.atan_bounds(x, 35)
+    v = digits(value)
+    ulp = F(1, 10 ** (len(value.split(".")[1]) - 1))
+    assert lo - ulp <= v <= hi + ulp
+    assert hi - lo < F(1, 10 ** 33)
+
+
+def test_atan_bounds_contain_the_float_value_everywhere():
+    rng = random.Random(1)
+    for _ in range(300):
+        x = F(rng.randint(-10 ** 6, 10 ** 6), rng.randint(1, 10 ** 5))
+        lo, hi = check.atan_bounds(x, 25)
+        assert lo <= hi and hi - lo < F(1, 10 ** 23)
+        assert float(lo) - 1e-15 <= math.atan(x) <= float(hi) + 1e-15
+
+
+def test_angle_enclosure_in_degrees():
+    assert check.angle_enclosure(F(0)) == (90, 90)
+    assert check.angle_enclosure(F(1)) == (45, 45)
+    assert check.angle_enclosure(F(-1)) == (135, 135)
+    sqrt3 = F(1732050807568877293527446341505872366943, 10 ** 39)   # cot 30 deg
+    lo, hi = check.angle_enclosure(sqrt3, 30)
+    assert lo <= 30 + F(1, 10 ** 25) and 30 - F(1, 10 ** 25) <= hi
+    for cot in (F(9, 1), F(3, 7), F(-2, 5), F(-11, 2)):
+        lo, hi = check.angle_enclosure(cot)
+        expected = math.degrees(math.atan2(1, cot))
+        assert float(lo) - 1e-12 <= expected <= float(hi) + 1e-12
+
+
+def test_tangent_covers_only_on_positive_evidence():
+    tan30 = F(577350269189625764509, 10 ** 21)        # tan 30 = 0.57735026918962576450914...
+    assert check.tangent_covers(tan30 + F(1, 10 ** 21), F(30))
+    assert not check.tangent_covers(tan30, F(30))
+    assert not check.tangent_covers(F(1), F(45))      # equality cannot be shown by bounds
+    assert check.tangent_covers(F(1) + F(1, 10 ** 30), F(45))
+    assert not check.tangent_covers(F(1, 10), F(6))   # tan 6 deg = 0.1051...
+    assert check.tangent_covers(F(1052, 10000), F(6))
+    assert not check.tangent_covers(F(1), F(0)) and not check.tangent_covers(F(-1), F(10))
+
+
+def test_show_and_fmt():
+    assert check.show(F(5659893, 1000000)) == "5.659893"
+    assert check.show(F(-7, 4)) == "-1.75" and check.show(F(3)) == "3"
+    assert check.show(F(1, 3)) == "1/3" and check.fmt(F(-2, 6)) == "-1/3"
+
+
+@pytest.mark.parametrize("s", ["2/4", "1/1", "-0", "01", "+1", "1.5", "1/-2", "", "1/0", 3])
+def test_non_canonical_rationals_are_format_errors(s):
+    with pytest.raises(check.FormatError):
+        check.rational(s, "here")
+
+
+# ------------------------------------------------------------------- polynomials
+
+def evaluate(poly, s):
+    return sum(c * s[0] ** m[0] * s[1] ** m[1] * s[2] ** m[2] for m, c in poly.items())
+
+
+def test_lemma_polynomials_match_direct_evaluation():
+    rng = random.Random(2)
+    for _ in range(50):
+        ends = [((rng.randint(-9, 9), rng.randint(-9, 9)), (rng.randint(-9, 9), rng.randint(-9, 9)))
+                for _ in range(3)]
+        t = F(rng.randint(1, 30), rng.randint(1, 30))
+        polys = check.lemma_polynomials(ends, t)
+        s = [F(rng.randint(0, 8), 8) for _ in range(3)]
+        P = [(a[0] + s[k] * (b[0] - a[0]), a[1] + s[k] * (b[1] - a[1]))
+             for k, (a, b) in enumerate(ends)]
+        cross, dots = check.corner_products(*P)
+        assert evaluate(polys["orientation"], s) == cross
+        for a in range(3):
+            expected = t.denominator * (cross - t * dots[a])
+            assert evaluate(polys[f"angle test at vertex {a}"], s) == expected
+            # the only square is -den(t) t |d_a|^2 s_a^2, so the hypothesis holds
+            d = (ends[a][1][0] - ends[a][0][0], ends[a][1][1] - ends[a][0][1])
+            sq = tuple(2 * (i == a) for i in range(3))
+            assert polys[f"angle test at vertex {a}"].get(sq, 0) == -t.numerator * (d[0] ** 2 + d[1] ** 2)
+        for poly in polys.values():
+            assert check.lemma_violation(poly) is None
+
+
+@pytest.mark.parametrize("poly, why", [
+    ({(2, 1, 0): -1}, "multiplies s0^2"),
+    ({(0, 2, 0): 3}, "positive coefficient of s1^2"),
+    ({(0, 0, 3): -1}, "degree 3 in s2"),
+])
+def test_lemma_violations_are_found(poly, why):
+    assert why in check.lemma_violation(poly)
+
+
+def test_lemma_hypothesis_holds_for_concave_and_multiaffine():
+    assert check.lemma_violation({(2, 0, 0): -5, (1, 1, 1): 7, (0, 0, 0): 2, (0, 1, 1): -1}) is None
+    assert check.lemma_violation({}) is None
+
+
+# ----------------------------------------------------------------------- stencil
+
+def test_stencil_table_by_hand():
+    v, c = (lambda i: ("v", i)), (lambda i, j: ("c", i, j))
+    S = check.stencil
+    assert S((0, 0, 0), False) == [] and S((0, 0, 0), True) == [(v(0), v(1), v(2))]
+    assert S((-1, -1, -1), False) == [(v(0), v(1), v(2))]
+    assert S((1, 1, 1), False) == [] and S((0, 0, 1), False) == []
+    assert S((-1, 1, 1), False) == [(v(0), c(0, 1), c(2, 0))]
+    assert S((1, 0, -1), False) == [(v(1), v(2), c(2, 0))]
+    # quadrilaterals: + at vertex 0 -> diagonal 1 - cut(2,0); else 0 - cut(1,2)
+    assert S((1, -1, -1), False) == [(v(1), v(2), c(2, 0)), (c(2, 0), c(0, 1), v(1))]
+    assert S((-1, 1, -1), False) == [(v(0), c(0, 1), c(1, 2)), (c(1, 2), v(2), v(0))]
+    assert S((-1, -1, 1), False) == [(v(0), v(1), c(1, 2)), (c(1, 2), c(2, 0), v(0))]
+
+
+def _area2(pts):
+    return sum(p[0] * q[1] - p[1] * q[0] for p, q in zip(pts, pts[1:] + pts[:1]))
+
+
+@pytest.mark.parametrize("signs", check.PATTERNS)
+def test_stencil_tiles_the_inside_polygon(signs):
+    """Output triangles are counter-clockwise and tile the emitted polygon (cut points at
+    arbitrary interior positions of their edges)."""
+    T = [(F(0), F(0)), (F(1), F(0)), (F(0), F(1))]
+    at = {0: F(1, 3), 1: F(3, 5), 2: F(2, 7)}
+
+    def where(ref):
+        if ref[0] == "v":
+            return T[ref[1]]
+        i, j = ref[1], ref[2]
+        return tuple(T[i][k] + at[i] * (T[j][k] - T[i][k]) for k in range(2))
+
+    tris = check.stencil(signs, True)
+    emitted = []
+    for i in range(3):
+        if signs[i] <= 0:
+            emitted.append(T[i])
+        if signs[i] * signs[(i + 1) % 3] < 0:
+            emitted.append(where(("c", i, (i + 1) % 3)))
+    expected = _area2(emitted) if len(emitted) >= 3 else 0
+    areas = [_area2([where(r) for r in tri]) for tri in tris]
+    assert all(a > 0 for a in areas)
+    assert sum(areas) == expected
+    assert len(tris) == (2 if len(emitted) == 4 else 1 if len(emitted) == 3 else 0)
+
+
+# ------------------------------------------------------------------ real certificate
+
+@needs_certificate
+def test_real_certificate_verified(capsys):
+    path = CERTIFICATES[0]
+    assert check.main([str(path)]) == 0
+    out = capsys.readouterr().out.strip()
+    cert = json.loads(path.read_text())
+    assert out.startswith(f"VERIFIED {path} sha256 {cert['sha256']}")
+    assert f"{len(cert['configurations'])} configurations, {len(cert['cases'])} cases" in out
+    assert "min angle >= " in out and out.count("\n") == 0
+
+
+def test_trimmed_baseline_verifies(base, tmp_path, capsys):
+    code, out = run(tmp_path, base, capsys)
+    assert code == 0 and out.startswith("VERIFIED"), out
+
+
+# -------------------------------------------------------------------- tampering
+
+def _some_case(cert, kind):
+    return next(k for k in cert["cases"] if any(v["kind"] == kind for v in k["vertices"]))
+
+
+def _bump(s: str) -> str:
+    return check.fmt(check.rational(s, "") + F(1, 1000))
+
+
+@pytest.mark.parametrize("recompute", [False, True])
+def test_segment_coordinate(base, recompute):
+    case = _some_case(base, "cut")
+    v = next(v for v in case["vertices"] if v["kind"] == "cut")
+    v["segment"][1][0] = _bump(v["segment"][1][0])
+    fails(base, check.ClaimFailed, case["id"], "segment", recompute=recompute)
+
+
+def test_warp_segment_coordinate(base):
+    case = _some_case(base, "warp")
+    v = next(v for v in case["vertices"] if v["kind"] == "warp")
+    v["segment"][1][1] = _bump(v["segment"][1][1])
+    fails(base, check.ClaimFailed, case["id"], "segment")
+
+
+def test_configuration_edge_changed(base):
+    c = base["configurations"][5]
+    c["edges"][1][0][0] = _bump(c["edges"][1][0][0])
+    fails(base, check.IdMismatch, c["id"])
+
+
+def test_configuration_edge_changed_with_id_recomputed(base):
+    c = base["configurations"][5]
+    es = c["edges"][0]
+    es.append([check.fmt(F(3, 7)), check.fmt(F(5, 7))])   # a new edge direction
+    es.sort(key=lambda e: (check.rational(e[0], ""), check.rational(e[1], "")))
+    c["id"] = "C" + check.short_hash({"edges": c["edges"], "triangle": c["triangle"]})
+    fails(base, check.CaseMissing, c["id"], "sign pattern")
+
+
+def test_configuration_edge_removed_with_id_recomputed(base):
+    c = base["configurations"][7]
+    tri = [tuple(check.rational(x, "") for x in p) for p in c["triangle"]]
+    own = (tri[1][0] - tri[0][0], tri[1][1] - tri[0][1])
+    c["edges"][0] = [e for e in c["edges"][0]
+                     if tuple(check.rational(x, "") for x in e) != own]
+    c["id"] = "C" + check.short_hash({"edges": c["edges"], "triangle": c["triangle"]})
+    fails(base, check.ClaimFailed, c["id"], "own edges")
+
+
+@pytest.mark.parametrize("recompute", [False, True])
+def test_tangent_raised_breaks_a_case(base, recompute):
+    t = check.rational(base["threshold"]["tangent"], "")
+    base["threshold"]["tangent"] = check.fmt(t * F(101, 100))
+    msg = fails(base, check.ClaimFailed, "cross - t * dot < 0", recompute=recompute)
+    assert any(k in msg for k in base["bound"]["limiting_cases"]), msg
+
+
+def test_tangent_lowered_breaks_the_threshold(base):
+    t = check.rational(base["threshold"]["tangent"], "")
+    base["threshold"]["tangent"] = check.fmt(t * F(999999, 1000000))
+    fails(base, check.ClaimFailed, "threshold", "tangent")
+
+
+@pytest.mark.parametrize("recompute", [False, True])
+def test_witness_enclosure(base, recompute):
+    case = base["cases"][3]
+    lo, hi = case["witness"]["angle_degrees"]
+    case["witness"]["angle_degrees"] = [hi, hi]
+    fails(base, check.ClaimFailed, case["id"], "enclosure", recompute=recompute)
+
+
+def test_witness_corner_not_smallest(base):
+    case = base["cases"][11]
+    w = case["witness"]
+    w["vertex"] = (w["vertex"] + 1) % 3
+    fails(base, check.ClaimFailed, case["id"], "not its smallest angle")
+
+
+@pytest.mark.parametrize("recompute", [False, True])
+def test_case_deleted(base, recompute):
+    gone = base["cases"].pop(20)
+    msg = fails(base, check.CaseMissing, "configuration C", "sign pattern", gone["id"],
+                recompute=recompute)
+    assert "is not in the certificate" in msg
+
+
+def test_case_duplicated(base):
+    base["cases"].insert(30, copy.deepcopy(base["cases"][29]))
+    fails(base, check.Duplicated, base["cases"][29]["id"], "twice")
+
+
+def test_case_unused(base, real_text):
+    extra = next(k for k in json.loads(real_text)["cases"]
+                 if k["id"] not in {c["id"] for c in base["cases"]})
+    base["cases"].append(extra)
+    fails(base, check.CaseUnused, extra["id"])
+
+
+def test_case_id_changed(base):
+    case = base["cases"][40]
+    case["id"] = "K" + "0" * 12
+    fails(base, check.IdMismatch, case["id"])
+
+
+def test_case_vertices_rotated(base):
+    case = base["cases"][41]
+    case["vertices"] = case["vertices"][1:] + case["vertices"][:1]
+    fails(base, check.ClaimFailed, case["id"], "canonical rotation")
+
+
+def test_configuration_case_count(base):
+    c = base["configurations"][2]
+    c["cases"] += 1
+    fails(base, check.CountMismatch, c["id"])
+
+
+def test_worst_case(base):
+    c = next(c for c in base["configurations"] if c["worst_case"] not in
+             base["bound"]["limiting_cases"])
+    c["worst_case"] = base["bound"]["limiting_cases"][0]
+    fails(base, check.ClaimFailed, c["id"], "worst_case")
+
+
+def test_limiting_cases(base):
+    base["bound"]["limiting_cases"] = base["bound"]["limiting_cases"][:-1] + [base["cases"][0]["id"]]
+    fails(base, check.ClaimFailed, "limiting_cases")
+
+
+def test_global_enclosure(base):
+    lo, hi = base["bound"]["min_angle_degrees"]
+    base["bound"]["min_angle_degrees"] = [hi, hi]
+    fails(base, check.ClaimFailed, "min_angle_degrees")
+
+
+def _raise_bound(cert, new: F):
+    cert["threshold"]["degrees"] = cert["bound"]["degrees"] = check.fmt(new)
+
+
+@pytest.mark.parametrize("recompute", [False, True])
+def test_bound_raised_above_the_true_minimum(base, recompute):
+    """With the tangent raised to match, the limiting case is named."""
+    hi = check.decimal(base["bound"]["min_angle_degrees"][1], "")
+    _raise_bound(base, hi + F(1, 1000))
+    t = check.rational(base["threshold"]["tangent"], "")
+    base["threshold"]["tangent"] = check.fmt(t * F(1001, 1000))
+    msg = fails(base, check.ClaimFailed, recompute=recompute)
+    assert any(k in msg for k in base["bound"]["limiting_cases"]), msg
+
+
+@pytest.mark.parametrize("recompute", [False, True])
+def test_bound_raised_with_the_old_tangent(base, recompute):
+    """Above the minimum the limiting case is named; below it, the tangent."""
+    hi = check.decimal(base["bound"]["min_angle_degrees"][1], "")
+    _raise_bound(base, hi + F(1, 1000))
+    msg = fails(base, check.ClaimFailed, "below the bound", recompute=recompute)
+    assert any(k in msg for k in base["bound"]["limiting_cases"]), msg
+    lo = check.decimal(base["bound"]["min_angle_degrees"][0], "")
+    _raise_bound(base, lo - F(1, 10 ** 12))
+    fails(base, check.ClaimFailed, "threshold", recompute=recompute)
+
+
+def test_bound_and_threshold_disagree(base):
+    base["bound"]["degrees"] = _bump(base["bound"]["degrees"])
+    fails(base, check.ClaimFailed, "bound")
+
+
+def test_only_the_hash_guards_the_words(base):
+    base["statement"] = base["statement"] + " (edited)"
+    fails(base, check.HashMismatch, "SHA-256", recompute=False)
+    rehash(base)
+    check.check_certificate(base)
+
+
+def test_enumeration_counts(base):
+    base["enumeration"]["cases"] += 1
+    fails(base, check.CountMismatch, "enumeration")
+
+
+# ---------------------------------------------------------------- exit codes, files
+
+def test_malformed_and_truncated_json_exit_2(tmp_path, capsys, base_text):
+    code, out = run(tmp_path, base_text[: len(base_text) // 2], capsys)
+    assert code == 2 and out.startswith("ERROR") and out.count("\n") == 1
+    for text in ("", "[1, 2]", '{"format": "gradedmesh-certificate/1"}', "{'a': 1}",
+                 '{"a": 1, "a": 2}', '{"format": NaN}'):
+        code, out = run(tmp_path, text, capsys)
+        assert code == 2 and out.startswith("ERROR"), (text, out)
+
+
+def test_malformed_fields_exit_2(tmp_path, capsys, base):
+    bad = copy.deepcopy(base)
+    bad["cases"][0]["vertices"][0]["point"][0] = "2/4"
+    assert run(tmp_path, bad, capsys)[0] == 2
+    bad = copy.deepcopy(base)
+    bad["cases"][0]["witness"]["vertex"] = 3
+    assert run(tmp_path, bad, capsys)[0] == 2
+    bad = copy.deepcopy(base)
+    del bad["configurations"][0]["edges"]
+    assert run(tmp_path, bad, capsys)[0] == 2
+
+
+def test_usage_and_unreadable(tmp_path, capsys):
+    assert check.main([]) == 2
+    assert check.main([str(tmp_path / "missing.json")]) == 2
+    assert "ERROR" in capsys.readouterr().out
+
+
+def test_exit_1_names_the_file_and_mixed_runs(tmp_path, capsys, base):
+    good = tmp_path / "good.json"
+    good.write_text(json.dumps(base))
+    bad = copy.deepcopy(base)
+    bad["cases"].pop(0)
+    bad_path = tmp_path / "bad.json"
+    bad_path.write_text(json.dumps(rehash(bad)))
+    assert check.main([str(good), str(bad_path)]) == 1
+    lines = capsys.readouterr().out.splitlines()
+    assert lines[0].startswith(f"VERIFIED {good}") and lines[1].startswith(f"FAILED {bad_path}: ")
+    assert check.main([str(good), str(bad_path), str(tmp_path / "none.json")]) == 2
+
+
+def _paths(obj, prefix=()):
+    """Every (container, key) position in a JSON value."""
+    items = obj.items() if isinstance(obj, dict) else enumerate(obj) if isinstance(obj, list) else ()
+    for k, v in items:
+        yield obj, k
+        yield from _paths(v, prefix + (k,))
+
+
+def test_random_corruptions_never_verify_and_never_crash(base_text, tmp_path, capsys):
+    """Replace random values (or drop keys) of a small certificate: always exit 1 or 2,
+    with one line and no traceback."""
+    rng = random.Random(3)
+    small = json.loads(base_text)
+    small["cases"] = small["cases"][:40]
+    small["configurations"] = small["configurations"][:20]
+    text = json.dumps(small)
+    junk = [None, True, 0, -1, 2.5, "", "x", "1/0", "2/4", [], {}, ["1", "2"], "K", 10 ** 30]
+    for _ in range(40):
+        cert = json.loads(text)
+        spots = [(c, k) for c, k in _paths(cert) if k != "statement"]
+        c, k = rng.choice(spots)
+        if isinstance(c, dict) and rng.random() < 0.2:
+            del c[k]
+        else:
+            c[k] = rng.choice(junk)
+        code, out = run(tmp_path, cert, capsys)
+        assert code in (1, 2) and out.count("\n") == 1, out
