@@ -34,9 +34,39 @@ class AngleRecord:
 _RECORD = AngleRecord()
 
 
+class BoundRecord:
+    """Smallest angle seen per setting (alpha, balance, all-zero policy) by the tests that
+    check meshes against the certified bound, with that bound (reported at the end)."""
+
+    def __init__(self):
+        self.rows = {}
+
+    def add(self, setting: str, angle: float, bound, where: str) -> None:
+        n, best, _, _ = self.rows.get(setting, (0, None, None, None))
+        if best is None or angle < best:
+            self.rows[setting] = (n + 1, angle, bound, where)
+        else:
+            self.rows[setting] = (n + 1,) + self.rows[setting][1:]
+
+    def lines(self) -> list:
+        out = []
+        for setting, (n, angle, bound, where) in sorted(self.rows.items()):
+            b = "no positive bound" if bound is None else f"bound {bound:.6f} deg"
+            out.append(f"{setting}: smallest angle {angle:.6f} deg over {n} meshes ({b}; {where})")
+        return out
+
+
+_BOUNDS = BoundRecord()
+
+
 @pytest.fixture(scope="session")
 def angle_record() -> AngleRecord:
     return _RECORD
+
+
+@pytest.fixture(scope="session")
+def bound_record() -> BoundRecord:
+    return _BOUNDS
 
 
 def pytest_terminal_summary(terminalreporter):
@@ -45,6 +75,8 @@ def pytest_terminal_summary(terminalreporter):
             f"mesher: smallest angle at alpha=0.309017 over {_RECORD.meshes} meshes: "
             f"{_RECORD.smallest:.4f} deg ({_RECORD.where})"
         )
+    for line in _BOUNDS.lines():
+        terminalreporter.write_line(f"mesher vs certified bound, {line}")
 
 
 def pytest_collection_modifyitems(config, items):

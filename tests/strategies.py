@@ -7,7 +7,11 @@ whether the domain lies strictly inside the box.
 
 from __future__ import annotations
 
+import json
 from dataclasses import dataclass
+from fractions import Fraction
+from functools import lru_cache
+from pathlib import Path
 from typing import Callable, Optional
 
 import numpy as np
@@ -189,3 +193,287 @@ def assert_inside(m) -> None:
 
     g = m.point_kind == POINT_GRID
     assert (m.values[m.point_source[g]] <= 0).all()
+
+
+# --------------------------------------------------------------------------- cross checks
+#
+# Strategies and checks shared by the tests that hold the mesher against the prover:
+# every local configuration of a real mesh is in the prover's enumeration, and every
+# angle of a real mesh is at least the certified bound.
+
+CERT_DIR = Path(__file__).resolve().parent.parent / "certificates"
+
+#: Angles are compared in floating point, within this many degrees of the exact bound.
+ANGLE_TOL_DEG = 1e-9
+
+
+@dataclass(frozen=True)
+class Certified:
+    """The model and bound of one committed certificate (rationals exact)."""
+
+    name: str
+    alpha: Fraction
+    balance: str
+    keep: bool
+    degrees: Fraction
+
+    def __repr__(self):
+        return f"Certified({self.name})"
+
+
+@lru_cache(maxsize=None)
+def certificates() -> tuple:
+    """Every ``certificates/*.json``, read by its ``model`` and ``bound`` keys only (once)."""
+    out = []
+    for path in sorted(CERT_DIR.glob("*.json")):
+        obj = json.loads(path.read_text())
+        model, bound = obj["model"], obj["bound"]
+        out.append(Certified(path.name, Fraction(model["alpha"]), model["balance"],
+                             model["all_zero"] == "keep", Fraction(bound["degrees"])))
+    return tuple(out)
+
+
+_BOUNDS: dict = {}
+
+
+def bound_degrees(alpha: float, balance: str, keep: bool) -> Optional[float]:
+    """Certified bound in degrees for these settings (``None``: no positive bound).
+
+    A committed certificate answers when its alpha is ``alpha``; otherwise
+    ``prover.bound_for`` certifies it (about 1-3 s, so callers keep alphas few).
+    """
+    key = (float(alpha), balance, bool(keep))
+    if key not in _BOUNDS:
+        for c in certificates():
+            if (float(c.alpha), c.balance, c.keep) == key:
+                _BOUNDS[key] = float(c.degrees)
+                break
+        else:
+            from prover import bound_for
+
+            _BOUNDS[key] = bound_for(float(alpha), balance=balance, keep_all_zero=bool(keep)).degrees
+    return _BOUNDS[key]
+
+
+class CoverageIndex:
+    """The prover's enumeration for one balance mode, with a memo of verdicts."""
+
+    _built: dict = {}
+
+    def __init__(self, mode: str):
+        from prover.covers import Coverage
+        from prover.pipeline import enumeration
+
+        self.mode = mode
+        self.coverage = Coverage(enumeration(mode)[0])
+        self.verdicts: dict = {}
+
+    @classmethod
+    def of(cls, mode: str) -> "CoverageIndex":
+        if mode not in cls._built:
+            cls._built[mode] = cls(mode)
+        return cls._built[mode]
+
+    def uncovered(self, items) -> list:
+        """The covers-format items that no enumerated configuration covers."""
+        from prover.covers import parse
+
+        out = []
+        for n, item in enumerate(items):
+            c = parse(item, n)
+            if c not in self.verdicts:
+                self.verdicts[c] = self.coverage.covered(c)
+            if not self.verdicts[c]:
+                out.append(item)
+        return out
+
+
+def assert_configurations_covered(m) -> int:
+    """Every background configuration of ``m`` is covered under ``m.balance``; returns
+    how many were checked.  A miss is a hole in the proof: the message prints it."""
+    import mesher
+
+    items = mesher.configurations(m)
+    missing = CoverageIndex.of(m.balance).uncovered(items)
+    assert not missing, (
+        f"{len(missing)} of {len(items)} configurations are not in the {m.balance} enumeration, "
+        f"first: {json.dumps(missing[0])}"
+    )
+    return len(items)
+
+
+def assert_angles_at_least(m, bound: float) -> float:
+    """Every angle of ``m`` is >= ``bound`` degrees (within ``ANGLE_TOL_DEG``); returns the
+    smallest angle.  The message names the worst triangle's vertices."""
+    ang = m.angles()
+    k = int(np.argmin(ang.min(axis=1)))
+    smallest = float(ang[k].min())
+    assert smallest >= bound - ANGLE_TOL_DEG, (
+        f"angle {smallest!r} deg < certified bound {bound!r} deg (tolerance {ANGLE_TOL_DEG} deg) "
+        f"in triangle {m.points[m.triangles[k]].tolist()} (background triangle "
+        f"{int(m.triangle_source[k])})"
+    )
+    return smallest
+
+
+@dataclass(frozen=True)
+class MeshCase:
+    """One call of :func:`mesher.mesh`: a domain, ``h_min``, the settings, and optional
+    selected points (a tuple of ``(x, y)``; ``None`` refines on the whole zero set)."""
+
+    dom: Domain
+    h: float
+    alpha: float
+    balance: str
+    keep: bool
+    points: Optional[tuple] = None
+    spacing: float = 1.0
+
+    def run(self):
+        """The mesh, or ``None`` when the domain has no inside vertex or part."""
+        import mesher
+        from mesher.errors import MeshError
+
+        pts = None if self.points is None else np.array(self.points, dtype=np.float64).reshape(-1, 2)
+        try:
+            return mesher.mesh(self.dom.f, self.dom.bbox, self.h, alpha=self.alpha, points=pts,
+                               balance=self.balance, keep_all_zero=self.keep,
+                               point_spacing=self.spacing)
+        except MeshError as exc:
+            if "no inside point" in str(exc) or "mesh is empty" in str(exc):
+                return None
+            raise
+
+
+def grid_points(h: float, box=BOX, max_size=6):
+    """Selected points on the lattice of cell corners and centres (multiples of
+    ``h / 2`` from the box's lower-left corner): points on shared sides and corners."""
+    n = int(np.floor((box[2] - box[0]) / (h / 2)))
+    m = int(np.floor((box[3] - box[1]) / (h / 2)))
+    pair = st.tuples(st.integers(0, n), st.integers(0, m)).map(
+        lambda ij: (box[0] + ij[0] * (h / 2), box[1] + ij[1] * (h / 2)))
+    return st.lists(pair, min_size=1, max_size=max_size).map(tuple)
+
+
+def point_sets(h: float):
+    """``None`` (refine on the zero set) or selected points: random, dyadic or on cell corners."""
+    return st.one_of(
+        st.none(),
+        selected_points().map(lambda p: tuple(map(tuple, p.tolist()))),
+        grid_points(h),
+    )
+
+
+#: h_min values for trees refined at selected points only (cheap, so deeper).
+point_h_mins = st.sampled_from([2 / 16, 2 / 32, 2 / 64, 2 / 128, 2 / 256, 2 / 24, 0.07])
+
+
+@st.composite
+def mesh_cases(draw, settings_strategy=None):
+    """Random domain, tree and settings.  ``settings_strategy`` draws
+    ``(alpha, balance, keep)``; by default any alpha from :data:`alphas`."""
+    if settings_strategy is None:
+        settings_strategy = st.tuples(alphas, balances, st.booleans())
+    alpha, bal, keep = draw(settings_strategy)
+    dom = draw(domains)
+    if draw(st.booleans()):
+        h = draw(h_mins)
+        return MeshCase(dom, h, alpha, bal, keep, None, draw(st.sampled_from([1.0, 1.0, 3.0, 8.0])))
+    h = draw(point_h_mins)
+    return MeshCase(dom, h, alpha, bal, keep, draw(point_sets(h)))
+
+
+# Background edge vectors at a vertex, in leaf sides: sides, diagonals, half sides and
+# centre edges, in every direction.
+_EDGE_DIRECTIONS = tuple(
+    (sx * a, sy * b)
+    for a, b in ((1, 0), (0, 1), (1, 1), (0.5, 0), (0, 0.5), (0.5, 0.5))
+    for sx in (1, -1) for sy in (1, -1)
+    if not ((a == 0 and sx < 0) or (b == 0 and sy < 0))
+)
+
+
+def halfplane(p0, normal, sign=1.0):
+    """``sign * normal . (p - p0)``: a straight boundary through ``p0``."""
+    (px, py), (nx, ny) = (float(p0[0]), float(p0[1])), (float(normal[0]), float(normal[1]))
+
+    def f(x, y):
+        return sign * (nx * (x - px) + ny * (y - py))
+
+    return f
+
+
+def circle(center, radius, sign=1.0):
+    """``sign * (|p - c| - r)``: a disk (``sign = 1``) or its complement (``-1``)."""
+    cx, cy, r = float(center[0]), float(center[1]), float(radius)
+
+    def f(x, y):
+        return sign * (np.hypot(x - cx, y - cy) - r)
+
+    return f
+
+
+#: Relative offsets from the warping threshold alpha * |e|: just inside, exactly on it,
+#: just outside, and the vertex itself.
+_THRESHOLD_OFFSETS = st.one_of(
+    st.sampled_from([-1e-3, -1e-6, -1e-9, -1e-12, 0.0, 1e-12, 1e-9, 1e-6, 1e-3, -1.0]),
+    st.floats(-0.05, 0.05, allow_nan=False),
+)
+
+
+@st.composite
+def threshold_pieces(draw, h: float, alpha: float, box=BOX):
+    """A line or circle passing at distance ~ ``alpha * |e|`` from a grid vertex ``v``
+    along a background edge direction ``e``, for a leaf of side ``h * 2**j``."""
+    s = h * 2 ** draw(st.integers(0, 3))
+    nx = int(np.floor((box[2] - box[0]) / s))
+    ny = int(np.floor((box[3] - box[1]) / s))
+    i, k = draw(st.integers(0, nx)), draw(st.integers(0, ny))
+    off = draw(st.sampled_from([(0, 0), (0, 0), (0.5, 0.5), (0.5, 0), (0, 0.5)]))
+    v = (box[0] + (i + off[0]) * s, box[1] + (k + off[1]) * s)
+    e = draw(st.sampled_from(_EDGE_DIRECTIONS))
+    rho = alpha * (1.0 + draw(_THRESHOLD_OFFSETS))
+    p0 = (v[0] + rho * e[0] * s, v[1] + rho * e[1] * s)
+    how = draw(st.sampled_from(["across", "angle", "any"]))
+    if how == "across":
+        th = float(np.arctan2(e[1], e[0]))
+    elif how == "angle":
+        th = draw(st.sampled_from([0.0, np.pi / 4, np.pi / 2, 3 * np.pi / 4, np.pi / 8]))
+    else:
+        th = draw(st.floats(0, 2 * np.pi, allow_nan=False))
+    n = (float(np.cos(th)), float(np.sin(th)))
+    sign = draw(st.sampled_from([1.0, -1.0]))
+    if draw(st.booleans()):
+        return halfplane(p0, n, sign), f"halfplane({p0}, {n}, {sign})"
+    r = draw(coordinate(0.05, 1.5))
+    c = (p0[0] + r * n[0], p0[1] + r * n[1])
+    return circle(c, r, sign), f"circle({c}, {r}, {sign})"
+
+
+@st.composite
+def threshold_cases(draw, settings_strategy):
+    """Domains whose boundary passes near the warping thresholds of grid vertices (one
+    piece, or two joined by min or max, which makes corners), with mixed leaf sizes."""
+    alpha, bal, keep = draw(settings_strategy)
+    h = draw(st.sampled_from([2 / 8, 2 / 16, 2 / 32, 2 / 64]))
+    f1, l1 = draw(threshold_pieces(h, alpha))
+    join = draw(st.sampled_from([None, None, "union", "intersection"]))
+    if join is None:
+        f, label = f1, l1
+    else:
+        f2, l2 = draw(threshold_pieces(h, alpha))
+        op = np.minimum if join == "union" else np.maximum
+        f = (lambda x, y, f1=f1, f2=f2, op=op: op(f1(x, y), f2(x, y)))
+        label = f"{join}({l1}, {l2})"
+    dom = Domain(f, BOX, None, False, label)
+    kind = draw(st.sampled_from(["boundary", "points", "spacing"]))
+    if kind == "boundary":
+        return MeshCase(dom, h, alpha, bal, keep)
+    if kind == "spacing":
+        return MeshCase(dom, h, alpha, bal, keep, None, draw(st.sampled_from([2.0, 4.0, 8.0])))
+    return MeshCase(dom, h / draw(st.sampled_from([1, 2, 4])), alpha, bal, keep, draw(point_sets(h)))
+
+
+def certified_settings():
+    """``(alpha, balance, keep)`` of a committed certificate, alpha as a float."""
+    return st.sampled_from([(float(c.alpha), c.balance, c.keep) for c in certificates()])
