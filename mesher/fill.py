@@ -1,4 +1,4 @@
-"""Stage 2: fill the leaves with isosceles right triangles.
+r"""Stage 2: fill the leaves with isosceles right triangles.
 
 A side of a leaf is *split* when the leaf across it is smaller; its midpoint is
 then a vertex.  Two templates::

@@ -51,7 +51,7 @@ def emitted(pattern) -> list[int]:
 
 
 def quad_diagonal(pattern) -> tuple[int, int]:
-    """The diagonal that splits the quadrilateral of a pattern with two ``-`` and one ``+``.
+    r"""The diagonal that splits the quadrilateral of a pattern with two ``-`` and one ``+``.
 
     The background triangle is ``(r, a1, a2)`` = slots ``(0, 1, 2)``, ``r`` the
     right-angle vertex; ``c0``, ``c1``, ``c2`` (slots 3, 4, 5) are the cut points

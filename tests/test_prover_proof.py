@@ -50,7 +50,8 @@ def test_stencil_outputs_cover_the_inside_part():
         tris = stencil(s)
         for t in tris:
             a, b, c = (pos(r) for r in t)
-            assert np.cross(b - a, c - a) > 0
+            u, v = b - a, c - a
+            assert u[0] * v[1] - u[1] * v[0] > 0
         if s == (0, 0, 0):
             assert tris == []
 
@@ -113,7 +114,7 @@ def test_pi_and_tan_bounds():
     ctx = I.context(80)
     lo, hi = I.endpoints(I.pi(ctx))
     with mpmath.workprec(200):
-        assert lo < mpmath.pi * 1 and mpmath.mpf(hi.numerator) / hi.denominator > mpmath.pi
+        assert mpmath.mpf(lo.numerator) / lo.denominator < mpmath.pi < mpmath.mpf(hi.numerator) / hi.denominator
         for deg in (Fraction(1, 3), Fraction(5659893, 10**6), Fraction(44)):
             t = I.tan_upper(ctx, deg)
             assert mpmath.mpf(t.numerator) / t.denominator >= mpmath.tan(mpmath.pi * deg.numerator / deg.denominator / 180)
