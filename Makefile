@@ -32,12 +32,17 @@ $(BSTAMP): $(STAMP)
 	$(PIP) install -c constraints.txt -e ".[bench]"
 	@touch $@
 
+# The checker runs as two processes (one per balance mode) on the two cores.
+CHECK = $(PY) certificates/check.py certificates/corner-*.json & pid=$$!; \
+	$(PY) certificates/check.py certificates/edge-*.json; rc=$$?; \
+	wait $$pid && exit $$rc
+
 prove: $(STAMP)
 	$(PY) -m prover prove
-	$(PY) certificates/check.py certificates/*.json
+	@$(CHECK)
 
 check: $(STAMP)
-	$(PY) certificates/check.py certificates/*.json
+	@$(CHECK)
 
 test: $(TSTAMP)
 	$(PY) -m pytest -q
