@@ -477,3 +477,51 @@ def threshold_cases(draw, settings_strategy):
 def certified_settings():
     """``(alpha, balance, keep)`` of a committed certificate, alpha as a float."""
     return st.sampled_from([(float(c.alpha), c.balance, c.keep) for c in certificates()])
+
+
+def _everywhere_inside(x, y):
+    return np.full(np.shape(x), -1.0)
+
+
+def piecewise_linear(points, triangles, values):
+    """The continuous function linear on every background triangle with these vertex
+    values (1 outside the triangulation): each cut point is where the values put it."""
+    from matplotlib.tri import LinearTriInterpolator, Triangulation
+
+    interp = LinearTriInterpolator(Triangulation(points[:, 0], points[:, 1], triangles), values)
+
+    def f(x, y):
+        return np.ma.filled(interp(np.asarray(x, float), np.asarray(y, float)), 1.0)
+
+    return f
+
+
+@st.composite
+def vertex_value_cases(draw, settings_strategy):
+    """A graded tree from selected points and a piecewise-linear cut function whose vertex
+    values put cut points at the fraction ``alpha (1 + delta)`` of background edges (just
+    inside, on, or just outside the warping threshold), at random fractions, or exactly on
+    vertices (values 0)."""
+    import mesher
+
+    alpha, bal, keep = draw(settings_strategy)
+    h = draw(st.sampled_from([2 / 8, 2 / 16, 2 / 32]))
+    pts = draw(st.one_of(grid_points(h, max_size=3),
+                         selected_points(max_size=3).map(lambda p: tuple(map(tuple, p.tolist())))))
+    probe = mesher.mesh(_everywhere_inside, BOX, h, alpha=alpha, balance=bal,
+                        points=np.array(pts, dtype=np.float64).reshape(-1, 2))
+    P, T = np.asarray(probe.background_points), np.asarray(probe.background_triangles)
+    seed = draw(st.integers(0, 2**32 - 1))
+    rng = np.random.default_rng(seed)
+    deltas = draw(st.lists(_THRESHOLD_OFFSETS.filter(lambda d: d > -1.0), min_size=1, max_size=3))
+    # |a| / (|a| + 1) = alpha (1 + delta): a vertex of magnitude r next to one of magnitude 1
+    ratios = [alpha * (1 + d) / (1 - alpha * (1 + d)) for d in deltas]
+    mags = np.array([1.0] + ratios + [0.0])
+    weights = np.array([1.0] + [draw(st.floats(0.2, 2.0)) for _ in ratios] + [draw(st.sampled_from([0.0, 0.05]))])
+    mag = mags[rng.choice(mags.size, size=len(P), p=weights / weights.sum())]
+    inside = rng.random(len(P)) < draw(st.floats(0.2, 0.8))
+    values = np.where(inside, -mag, mag)
+    if not (values < 0).any():
+        values[0] = -1.0
+    label = f"piecewise linear (seed {seed}, alpha {alpha}, deltas {deltas}, points {pts})"
+    return MeshCase(Domain(piecewise_linear(P, T, values), BOX, None, False, label), h, alpha, bal, keep, pts)

@@ -35,6 +35,7 @@ from strategies import (
     halfplane,
     mesh_cases,
     threshold_cases,
+    vertex_value_cases,
 )
 
 CERTS = certificates()
@@ -132,6 +133,16 @@ def test_adversarial_threshold_search(case, bound_record):
     """``target`` drives the smallest angle down over domains that cut background edges
     at ~ alpha |e| from a vertex (just below, at and just above the warping threshold),
     with mixed leaf sizes; every angle stays at or above the certified bound."""
+    _check(case, bound_record, aim=True)
+
+
+@settings(max_examples=200, suppress_health_check=[HealthCheck.too_slow])
+@given(case=vertex_value_cases(certified_settings()))
+def test_adversarial_vertex_values(case, bound_record):
+    """The same search with piecewise-linear cut functions whose vertex values put cut
+    points at alpha (1 + delta) of background edges on graded trees.  Longer runs of it
+    (a few thousand examples) come within 1e-5 deg of some certified bounds and stay at
+    or above them."""
     _check(case, bound_record, aim=True)
 
 

@@ -3,7 +3,8 @@
 One property: every mesh is conforming, every local configuration of its background
 triangles is covered by the prover's enumeration, and every angle is at least the
 certified bound for its settings (within ``ANGLE_TOL_DEG``).  Cases are random domains on
-random trees and domains cut near the warping thresholds; ``target`` drives the smallest
+random trees, domains cut near the warping thresholds, and piecewise-linear cut functions
+whose vertex values put cut points at ~ alpha |e|; ``target`` drives the smallest
 angle down.
 
 ``test_fuzz`` is the long run (``make fuzz``; ``FUZZ_EXAMPLES`` examples, default 20000,
@@ -30,6 +31,7 @@ from strategies import (
     certified_settings,
     mesh_cases,
     threshold_cases,
+    vertex_value_cases,
 )
 
 #: Settings without a certificate for the long run (each costs one certification, cached).
@@ -41,7 +43,7 @@ def fuzz_cases(extra: bool):
     s = certified_settings()
     if extra:
         s = st.one_of(s, st.sampled_from(EXTRA_SETTINGS))
-    return st.one_of(mesh_cases(s), threshold_cases(s))
+    return st.one_of(mesh_cases(s), threshold_cases(s), vertex_value_cases(s))
 
 
 class Tally:
