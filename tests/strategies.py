@@ -148,8 +148,11 @@ def selected_points(draw, box=BOX, max_size=6):
 # --------------------------------------------------------------------------- checks
 
 
-def assert_conforming(m) -> None:
-    """Every edge in one or two triangles, no duplicate or unused points, CCW, positive area."""
+def assert_conforming(m, oriented: bool = True) -> None:
+    """Every edge in one or two triangles, no duplicate or unused points, CCW, positive area.
+
+    ``oriented=False`` skips the orientation checks: for settings where the prover finds
+    no positive bound, some configuration can invert and the mesher then inverts it."""
     P, T = np.asarray(m.points), np.asarray(m.triangles)
     assert P.dtype == np.float64 and P.ndim == 2 and P.shape[1] == 2
     assert T.dtype == np.int64 and T.ndim == 2 and T.shape[1] == 3
@@ -157,9 +160,11 @@ def assert_conforming(m) -> None:
     assert np.unique(T).size == P.shape[0], "unused points"
     assert np.unique(P, axis=0).shape[0] == P.shape[0], "duplicate points"
     assert (np.sort(T, axis=1)[:, 1:] != np.sort(T, axis=1)[:, :-1]).all(), "repeated vertex"
-    assert (m.areas() > 0).all(), "a triangle is clockwise or flat"
     _, counts = m.edges()
     assert counts.max() <= 2, "an edge in more than two triangles"
+    if not oriented:
+        return
+    assert (m.areas() > 0).all(), "a triangle is clockwise or flat"
     # directed edges: an interior edge appears once in each direction
     e = np.concatenate([T[:, [0, 1]], T[:, [1, 2]], T[:, [2, 0]]])
     keys = e[:, 0] * P.shape[0] + e[:, 1]

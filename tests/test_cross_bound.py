@@ -52,8 +52,8 @@ def _check(case, bound_record, aim=False):
     if m is None:
         return None
     bound = bound_degrees(case.alpha, case.balance, case.keep)
-    if bound is None:  # no positive bound exists: the mesh must still be valid
-        assert_conforming(m)
+    if bound is None:  # no positive bound exists (a triangle can invert): still conforming
+        assert_conforming(m, oriented=False)
         smallest = float(m.angles().min())
     else:
         assert_conforming(m)

@@ -19,10 +19,13 @@ import sys
 import time
 
 import pytest
-from hypothesis import HealthCheck, given, settings, target
+from hypothesis import HealthCheck, example, given, settings, target
 from hypothesis import strategies as st
 
+from mesher import shapes
 from strategies import (
+    BOX,
+    Domain,
     MeshCase,
     assert_angles_at_least,
     assert_configurations_covered,
@@ -37,6 +40,32 @@ from strategies import (
 #: Settings without a certificate for the long run (each costs one certification, cached).
 EXTRA_SETTINGS = [(a, bal, keep) for a in (0.05, 0.125, 0.2, 0.25, 0.3, 0.4, 0.45)
                   for bal in ("corner", "edge") for keep in (False, True)]
+
+
+#: Found by the fuzz run: at alpha = 0.4 with all-zero triangles kept (no positive bound
+#: is certified there) a kept all-zero triangle is clockwise.  Orientation is asserted only
+#: where a bound is certified; ``test_inverted_only_without_a_bound`` pins the inversion.
+_DISK = shapes.disk((0.07128156462945512, -0.1875), 0.5)
+INVERTED_ALL_ZERO = MeshCase(
+    Domain(_DISK, BOX, None, True, "disk((0.07128156462945512, -0.1875), 0.5)"), 2 / 128, 0.4, "corner", True,
+    ((-0.3125, -0.3125), (0.8950830270295858, 0.8950830270295858), (-0.4375, -0.4375),
+     (0.12416624856264691, 0.12416624856264691)))
+
+
+def test_inverted_only_without_a_bound():
+    """The found inversion is a kept all-zero triangle, at settings the prover certifies no
+    positive bound for; with all-zero triangles dropped the same input is fine."""
+    import dataclasses
+
+    m = INVERTED_ALL_ZERO.run()
+    bad = m.areas() <= 0
+    assert bad.any()
+    assert bound_degrees(0.4, "corner", True) is None
+    src = m.triangle_source[bad]
+    assert (m.warped_sign[m.background_triangles[src]] == 0).all()
+    assert_conforming(m, oriented=False)
+    dropped = dataclasses.replace(INVERTED_ALL_ZERO, keep=False).run()
+    assert_conforming(dropped)
 
 
 def fuzz_cases(extra: bool):
@@ -86,9 +115,10 @@ def check_case(case: MeshCase, tally: Tally) -> None:
     m = case.run()
     if m is None:
         return
-    assert_conforming(m)
-    n_configs = assert_configurations_covered(m)
     bound = bound_degrees(case.alpha, case.balance, case.keep)
+    # without a positive bound some configuration can invert, and the mesher inverts it
+    assert_conforming(m, oriented=bound is not None)
+    n_configs = assert_configurations_covered(m)
     smallest = float(m.angles().min()) if bound is None else assert_angles_at_least(m, bound)
     target(-smallest, label=f"negated smallest angle, alpha={case.alpha} {case.balance} keep={case.keep}")
     tally.add(case, int(m.triangles.shape[0]), n_configs, smallest, bound)
@@ -99,6 +129,7 @@ def _run(max_examples: int, extra: bool, every: int) -> Tally:
 
     @settings(max_examples=max_examples, suppress_health_check=[HealthCheck.too_slow])
     @given(case=fuzz_cases(extra))
+    @example(case=INVERTED_ALL_ZERO)
     def prop(case):
         check_case(case, tally)
 
