@@ -1,14 +1,16 @@
 """Boundary-graded quadtree triangle mesher with warping and stencils.
 
->>> import mesher
->>> from mesher import shapes
->>> s = shapes.disk()
->>> m = mesher.mesh(s, s.bbox, 0.1)
+Example::
+
+    import mesher
+    from mesher import shapes
+    s = shapes.disk()
+    m = mesher.mesh(s, s.bbox, 0.1)
 """
 
 from .api import DEFAULT_ALPHA, mesh, mesh_image
 from .configs import configurations
-from .errors import BudgetError, MeshError
+from .errors import BudgetError, InvertedError, MeshError
 from .mesh import Mesh
 from .quality import quality, triangle_angles
 
@@ -19,6 +21,7 @@ __all__ = [
     "Mesh",
     "MeshError",
     "BudgetError",
+    "InvertedError",
     "DEFAULT_ALPHA",
     "quality",
     "triangle_angles",

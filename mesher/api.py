@@ -8,7 +8,7 @@ import time
 import numpy as np
 
 from .cuts import CutFunction, crossing_edges, find_roots, signs
-from .errors import BudgetError, MeshError
+from .errors import BudgetError, InvertedError, MeshError
 from .fill import fill
 from .mesh import POINT_CUT, POINT_GRID, POINT_WARPED, Mesh
 from .quadtree import Quadtree, balance as _balance, root_depth, split_from_function, split_from_points
@@ -250,6 +250,7 @@ def mesh(
         ]
     )
     src = np.concatenate([grid_ids, kept[cut_sel]])
+    _refuse_inverted(out_points, out_tris, a, balance, keep_all_zero)
     t6 = time.perf_counter()
     stats.update(
         leaves=tree.n_leaves,
@@ -293,6 +294,21 @@ def mesh(
         keep_all_zero=bool(keep_all_zero),
         stats=stats,
     )
+
+
+def _refuse_inverted(points, tris, alpha, balance, keep_all_zero):
+    """Raise :class:`InvertedError` when an output triangle is clockwise or degenerate."""
+    p = points[tris]
+    area2 = ((p[:, 1, 0] - p[:, 0, 0]) * (p[:, 2, 1] - p[:, 0, 1])
+             - (p[:, 1, 1] - p[:, 0, 1]) * (p[:, 2, 0] - p[:, 0, 0]))
+    bad = int(np.count_nonzero(area2 <= 0))
+    if bad:
+        policy = "kept" if keep_all_zero else "dropped"
+        raise InvertedError(
+            f"{bad} output triangle(s) inverted or degenerate at alpha={alpha} (balance "
+            f"{balance}, all-zero triangles {policy}): no positive angle bound is certified "
+            f"for these settings (see 'python -m prover bound ALPHA'); the default "
+            f"alpha=0.309017 is certified")
 
 
 def mesh_image(image, level, *, h_min=1.0, **kwargs) -> Mesh:

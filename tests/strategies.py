@@ -337,13 +337,20 @@ class MeshCase:
     def run(self):
         """The mesh, or ``None`` when the domain has no inside vertex or part."""
         import mesher
-        from mesher.errors import MeshError
+        from mesher.errors import InvertedError, MeshError
 
         pts = None if self.points is None else np.array(self.points, dtype=np.float64).reshape(-1, 2)
         try:
             return mesher.mesh(self.dom.f, self.dom.bbox, self.h, alpha=self.alpha, points=pts,
                                balance=self.balance, keep_all_zero=self.keep,
                                point_spacing=self.spacing)
+        except InvertedError:
+            # the mesher refuses a folded mesh; that may only happen where the prover
+            # certifies no positive bound (a cross-check of the certificates)
+            assert bound_degrees(self.alpha, self.balance, self.keep) is None, (
+                f"inverted triangle at certified settings {self.alpha}, {self.balance}, "
+                f"keep_all_zero={self.keep}")
+            return None
         except MeshError as exc:
             if "no inside point" in str(exc) or "mesh is empty" in str(exc):
                 return None

@@ -18,6 +18,7 @@ import os
 import sys
 import time
 
+import numpy as np
 import pytest
 from hypothesis import HealthCheck, example, given, settings, target
 from hypothesis import strategies as st
@@ -57,13 +58,15 @@ def test_inverted_only_without_a_bound():
     positive bound for; with all-zero triangles dropped the same input is fine."""
     import dataclasses
 
-    m = INVERTED_ALL_ZERO.run()
-    bad = m.areas() <= 0
-    assert bad.any()
+    import mesher
+    from mesher.errors import InvertedError
+
+    c = INVERTED_ALL_ZERO
     assert bound_degrees(0.4, "corner", True) is None
-    src = m.triangle_source[bad]
-    assert (m.warped_sign[m.background_triangles[src]] == 0).all()
-    assert_conforming(m, oriented=False)
+    with pytest.raises(InvertedError, match="no positive angle bound is certified"):
+        mesher.mesh(c.dom.f, c.dom.bbox, c.h, alpha=c.alpha, balance=c.balance,
+                    keep_all_zero=True, points=np.array(c.points))
+    assert c.run() is None
     dropped = dataclasses.replace(INVERTED_ALL_ZERO, keep=False).run()
     assert_conforming(dropped)
 

@@ -9,7 +9,7 @@ from hypothesis import strategies as st
 
 import mesher
 from mesher import shapes
-from mesher.errors import MeshError
+from mesher.errors import InvertedError, MeshError
 from mesher.quadtree import (
     balance,
     balance_brute,
@@ -41,6 +41,13 @@ FAST = settings(max_examples=100, suppress_health_check=[HealthCheck.too_slow])
 def _mesh_or_skip(f, bbox, h, **kw):
     try:
         return mesher.mesh(f, bbox, h, **kw)
+    except InvertedError:
+        from strategies import bound_degrees
+
+        # refused folded mesh: allowed only where the prover certifies no positive bound
+        assert bound_degrees(kw.get("alpha", PAPER_ALPHA), kw.get("balance", "corner"),
+                             kw.get("keep_all_zero", False)) is None
+        return None
     except MeshError as exc:
         if "no inside point" in str(exc) or "mesh is empty" in str(exc):
             return None
