@@ -97,22 +97,24 @@ def exact_witnesses(cases: CaseSet, alpha: Fraction, progress=None):
     return out
 
 
-def interval_claims(ctx, key, alpha: Fraction, t: Fraction) -> bool:
+def interval_claims(prec: int, key, alpha: Fraction, t: Fraction) -> bool:
     """Orientation > 0 and every angle test ``cross - t dot >= 0`` at all 8 endpoint
-    combinations, in interval arithmetic from exact inputs."""
-    ends = [[(ctx.mpf(x), ctx.mpf(y)) for (x, y) in seg] for seg in scaled_endpoints(key, alpha)]
-    tn, td = ctx.mpf(t.numerator), ctx.mpf(t.denominator)
+    combinations, in outward-rounded interval arithmetic from exact inputs."""
+    add, sub, mul = I.add, I.sub, I.mul
+    ends = [[(I.integer(x), I.integer(y)) for (x, y) in seg] for seg in scaled_endpoints(key, alpha)]
+    tn, td = I.integer(t.numerator), I.integer(t.denominator)
     for corner in CORNERS:
         a, b, c = (ends[k][corner[k]] for k in range(3))
-        e0 = (b[0] - a[0], b[1] - a[1])
-        e1 = (c[0] - b[0], c[1] - b[1])
-        e2 = (a[0] - c[0], a[1] - c[1])
-        cross = e0[0] * e1[1] - e0[1] * e1[0]
+        e0 = (sub(b[0], a[0], prec), sub(b[1], a[1], prec))
+        e1 = (sub(c[0], b[0], prec), sub(c[1], b[1], prec))
+        e2 = (sub(a[0], c[0], prec), sub(a[1], c[1], prec))
+        cross = sub(mul(e0[0], e1[1], prec), mul(e0[1], e1[0], prec), prec)
         if not I.positive(cross):
             return False
+        tdc = mul(td, cross, prec)
         for u, w in ((e0, e2), (e1, e0), (e2, e1)):
-            dot = -(u[0] * w[0] + u[1] * w[1])
-            if not I.nonnegative(td * cross - tn * dot):
+            minus_dot = add(mul(u[0], w[0], prec), mul(u[1], w[1], prec), prec)
+            if not I.nonnegative(add(tdc, mul(tn, minus_dot, prec), prec)):
                 return False
     return True
 
@@ -140,7 +142,6 @@ def certify(cases: CaseSet, alpha: Fraction, mode: str, keep_all_zero: bool,
     if res.inverted:
         return res
 
-    ctx = I.context(prec)
     worst = 0
     for k in range(1, n):
         w, b = wit[k], wit[worst]
@@ -150,18 +151,18 @@ def certify(cases: CaseSet, alpha: Fraction, mode: str, keep_all_zero: bool,
     res.limiting = [k for k in range(n)
                     if not smaller_angle(b.cross, b.dot, wit[k].cross, wit[k].dot)]
     for w in wit:
-        w.enclosure = I.endpoints(I.angle_degrees(ctx, Fraction(w.cross), Fraction(w.dot)))
+        w.enclosure = I.endpoints(I.angle_degrees(Fraction(w.cross), Fraction(w.dot), prec))
     lo, hi = wit[worst].enclosure
     res.min_enclosure = (I.round_down(lo, 12), I.round_up(hi, 12))
     theta = I.round_down(lo - Fraction(1, 10**9), BOUND_DIGITS)
     if theta <= 0:
         raise CertificationError(f"minimum angle {float(lo)} is too small to certify")
-    t = I.round_up(I.tan_upper(I.context(113), theta), TANGENT_DIGITS)
+    t = I.round_up(I.tan_upper(theta), TANGENT_DIGITS)
 
     bar = Progress(f"interval claims {tag}", n, quiet)
     for k, key in enumerate(cases.keys):
-        if not (interval_claims(ctx, key, alpha, t)
-                or interval_claims(I.context(4 * prec), key, alpha, t)):
+        if not (interval_claims(prec, key, alpha, t)
+                or interval_claims(4 * prec, key, alpha, t)):
             raise CertificationError(f"interval check failed for case {k} {key}")
         if not lemma.check(directions(key, alpha), t):
             raise CertificationError(f"lemma hypothesis fails for case {k} {key}")

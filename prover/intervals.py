@@ -1,129 +1,140 @@
-"""Interval layer over ``mpmath.iv``: exact conversions and a rigorous arctangent.
+"""Interval layer over mpmath's interval core (``mpmath.libmp.libmpi``).
 
-``mpmath.iv`` rounds ``+ - * /`` and ``sqrt`` outward; nothing else of it is used in a
-certified step (its ``atan2`` is not an enclosure).  Endpoints are read back as exact
-rationals from the mantissa/exponent pairs, never from printed decimals.  Every function
-takes the context ``ctx`` explicitly; none changes global precision.
+An interval is a pair ``(lo, hi)`` of mpmath's raw binary floats (``(sign, man, exp,
+bc)`` tuples).  Only the operations that ``libmpi`` rounds outward are used: ``+ - * /``
+and ``sqrt``; its ``atan``/``atan2`` are not used in any certified step, the arctangent
+here is our own series with a bounded remainder.  Every function takes the working
+precision ``prec`` explicitly; nothing here has state.  Endpoints are read back as exact
+rationals from their mantissa/exponent pairs, never from printed decimals.
 """
 from __future__ import annotations
 
 from fractions import Fraction
-from math import floor, ceil
+from functools import lru_cache
+from math import ceil, floor
 
-import mpmath
+from mpmath.libmp import libmpi
+from mpmath.libmp.libmpf import from_int
 
-
-def context(prec: int = 53):
-    """A private interval context (its precision is not shared with other code)."""
-    ctx = mpmath.iv.__class__()
-    ctx.prec = prec
-    return ctx
+add, sub, mul, div, sqrt = (libmpi.mpi_add, libmpi.mpi_sub, libmpi.mpi_mul,
+                            libmpi.mpi_div, libmpi.mpi_sqrt)
 
 
-def exact(ctx, q: Fraction):
-    """The tightest outward-rounded interval containing the rational ``q``."""
+def integer(n: int):
+    """The exact (degenerate) interval ``[n, n]``."""
+    v = from_int(n)
+    return (v, v)
+
+
+def exact(q: Fraction, prec: int):
+    """The outward-rounded interval of a rational: ``[p, p] / [q, q]``."""
     q = Fraction(q)
-    return ctx.mpf(q.numerator) / ctx.mpf(q.denominator)
+    return div(integer(q.numerator), integer(q.denominator), prec)
 
 
-def _mpf_to_fraction(t) -> Fraction:
+def _to_fraction(t) -> Fraction:
     sign, man, exp, _ = t
     if man == 0:
         return Fraction(0)
-    v = Fraction(man) * (Fraction(2) ** exp)
+    v = Fraction(man << exp) if exp >= 0 else Fraction(man, 1 << -exp)
     return -v if sign else v
 
 
 def endpoints(x) -> tuple[Fraction, Fraction]:
-    """Exact rational endpoints ``(lo, hi)`` of an interval."""
-    lo, hi = x._mpi_
-    return _mpf_to_fraction(lo), _mpf_to_fraction(hi)
+    """Exact rational endpoints ``(lo, hi)``."""
+    return _to_fraction(x[0]), _to_fraction(x[1])
 
 
 def positive(x) -> bool:
-    """True when the whole interval is > 0, read off the sign and mantissa of its exact
-    lower endpoint."""
-    sign, man, _, _ = x._mpi_[0]
+    """The whole interval is > 0: the exact lower endpoint has sign + and is non-zero."""
+    sign, man, _, _ = x[0]
     return sign == 0 and man != 0
 
 
 def nonnegative(x) -> bool:
-    """True when the whole interval is >= 0."""
-    sign, man, _, _ = x._mpi_[0]
+    """The whole interval is >= 0."""
+    sign, man, _, _ = x[0]
     return sign == 0 or man == 0
 
 
-def _atan_small(ctx, z, terms: int):
-    """atan of an interval ``z`` within [0, 1/4]: alternating series plus remainder."""
-    s = ctx.mpf(0)
+def widen(x, r, prec: int):
+    """``x + [-r, r]`` for an interval ``r`` of non-negative numbers."""
+    return (sub(x, (r[1], r[1]), prec)[0], add(x, (r[1], r[1]), prec)[1])
+
+
+def _atan_small(z, prec: int):
+    """atan of an interval ``z`` within [0, 1/4]: alternating series, stopped when the
+    first omitted term (which bounds the remainder) is below ``2**-(prec + 8)``."""
+    s = integer(0)
     p = z
-    z2 = z * z
-    for k in range(terms):
-        term = p / (2 * k + 1)
-        s = s + term if k % 2 == 0 else s - term
-        p = p * z2
-    r = p / (2 * terms + 1)            # |remainder| <= next term (alternating, decreasing)
-    return s + ctx.mpf([-1, 1]) * r
+    z2 = mul(z, z, prec)
+    tiny = Fraction(1, 1 << (prec + 8))
+    k = 0
+    while True:
+        term = div(p, integer(2 * k + 1), prec)
+        if endpoints(term)[1] < tiny:
+            return widen(s, term, prec)
+        s = add(s, term, prec) if k % 2 == 0 else sub(s, term, prec)
+        p = mul(p, z2, prec)
+        k += 1
 
 
-def atan_point(ctx, q: Fraction, terms: int = 40):
+@lru_cache(maxsize=16)
+def pi(prec: int):
+    """pi by Machin's formula, 16 atan(1/5) - 4 atan(1/239), from the series above."""
+    a = _atan_small(exact(Fraction(1, 5), prec), prec)
+    b = _atan_small(exact(Fraction(1, 239), prec), prec)
+    return sub(mul(integer(16), a, prec), mul(integer(4), b, prec), prec)
+
+
+def atan_point(q: Fraction, prec: int):
     """Rigorous enclosure of ``atan(q)`` for a rational ``q >= 0``."""
     if q < 0:
         raise ValueError("atan_point expects q >= 0")
     if q > 1:
-        return pi(ctx) / 2 - atan_point(ctx, 1 / Fraction(q), terms)
-    z = exact(ctx, q)
-    # two argument halvings: atan z = 2 atan(z / (1 + sqrt(1 + z^2)))
-    for _ in range(2):
-        z = z / (1 + ctx.sqrt(1 + z * z))
-    return 4 * _atan_small(ctx, z, terms)
+        half_pi = div(pi(prec), integer(2), prec)
+        return sub(half_pi, atan_point(1 / Fraction(q), prec), prec)
+    z = exact(q, prec)
+    one = integer(1)
+    for _ in range(2):            # atan z = 2 atan(z / (1 + sqrt(1 + z^2)))
+        z = div(z, add(one, sqrt(add(one, mul(z, z, prec), prec), prec), prec), prec)
+    return mul(integer(4), _atan_small(z, prec), prec)
 
 
-_PI_CACHE: dict = {}
-
-
-def pi(ctx):
-    """pi by Machin's formula, 16 atan(1/5) - 4 atan(1/239), from the series above."""
-    key = ctx.prec
-    if key not in _PI_CACHE:
-        a = _atan_small(ctx, exact(ctx, Fraction(1, 5)), 60)
-        b = _atan_small(ctx, exact(ctx, Fraction(1, 239)), 30)
-        _PI_CACHE[key] = 16 * a - 4 * b
-    return _PI_CACHE[key]
-
-
-def angle_degrees(ctx, cross: Fraction, dot: Fraction):
+def angle_degrees(cross: Fraction, dot: Fraction, prec: int = 53):
     """Enclosure, in degrees, of the angle between two vectors with the given exact
     cross product (> 0) and dot product."""
     if cross <= 0:
         raise ValueError("angle_degrees needs a positive cross product")
+    P = pi(prec)
     if dot > 0:
-        rad = atan_point(ctx, cross / dot)
+        rad = atan_point(Fraction(cross) / dot, prec)
     elif dot < 0:
-        rad = pi(ctx) - atan_point(ctx, cross / -dot)
+        rad = sub(P, atan_point(Fraction(cross) / -dot, prec), prec)
     else:
-        rad = pi(ctx) / 2
-    return rad * 180 / pi(ctx)
+        rad = div(P, integer(2), prec)
+    return div(mul(rad, integer(180), prec), P, prec)
 
 
-def tan_upper(ctx, degrees: Fraction, terms: int = 30) -> Fraction:
-    """A rational upper bound of ``tan(degrees)`` for 0 < degrees < 45, from interval
-    Taylor series of sin and cos with remainder terms."""
+def tan_upper(degrees: Fraction, prec: int = 113) -> Fraction:
+    """A rational upper bound of ``tan(degrees)`` for 0 < degrees < 45, from Taylor
+    series of sin and cos with remainder terms."""
     if not 0 < degrees < 45:
         raise ValueError("tan_upper expects 0 < degrees < 45")
-    x = exact(ctx, degrees) * pi(ctx) / 180
-    s, c = ctx.mpf(0), ctx.mpf(1)
+    x = div(mul(exact(degrees, prec), pi(prec), prec), integer(180), prec)
+    x2 = mul(x, x, prec)
+    s, c = integer(0), integer(1)
     p = x
-    for k in range(terms):                      # sin: x - x^3/3! + ...
-        s = s + p if k % 2 == 0 else s - p
-        p = p * x * x / ((2 * k + 2) * (2 * k + 3))
-    s = s + ctx.mpf([-1, 1]) * p
-    p = x * x / 2
-    for k in range(terms):                      # cos: 1 - x^2/2! + ...
-        c = c - p if k % 2 == 0 else c + p
-        p = p * x * x / ((2 * k + 3) * (2 * k + 4))
-    c = c + ctx.mpf([-1, 1]) * p
-    return endpoints(s / c)[1]
+    for k in range(30):                      # sin: x - x^3/3! + ...
+        s = add(s, p, prec) if k % 2 == 0 else sub(s, p, prec)
+        p = div(mul(p, x2, prec), integer((2 * k + 2) * (2 * k + 3)), prec)
+    s = widen(s, p, prec)
+    p = div(x2, integer(2), prec)
+    for k in range(30):                      # cos: 1 - x^2/2! + ...
+        c = sub(c, p, prec) if k % 2 == 0 else add(c, p, prec)
+        p = div(mul(p, x2, prec), integer((2 * k + 3) * (2 * k + 4)), prec)
+    c = widen(c, p, prec)
+    return endpoints(div(s, c, prec))[1]
 
 
 def round_down(q: Fraction, digits: int) -> Fraction:
@@ -133,6 +144,7 @@ def round_down(q: Fraction, digits: int) -> Fraction:
 
 
 def round_up(q: Fraction, digits: int) -> Fraction:
+    """Smallest decimal with ``digits`` decimals that is >= q."""
     scale = 10 ** digits
     return Fraction(ceil(q * scale), scale)
 

@@ -102,29 +102,34 @@ def test_lemma_coefficients_are_the_documented_ones():
 @given(st.fractions(min_value=0, max_value=50, max_denominator=10**6))
 @settings(max_examples=80, deadline=None)
 def test_atan_enclosure_contains_the_true_value(q):
-    ctx = I.context(80)
-    lo, hi = I.endpoints(I.atan_point(ctx, q))
+    lo, hi = I.endpoints(I.atan_point(q, 80))
     with mpmath.workprec(200):
         true = mpmath.atan(mpmath.mpf(q.numerator) / q.denominator)
         assert mpmath.mpf(lo.numerator) / lo.denominator <= true <= mpmath.mpf(hi.numerator) / hi.denominator
     assert hi - lo < Fraction(1, 10**15)
 
 
+def test_interval_operations_round_outward():
+    third = I.exact(Fraction(1, 3), 20)
+    lo, hi = I.endpoints(I.mul(third, I.integer(3), 20))
+    assert lo <= 1 <= hi and lo < hi
+    assert I.positive(I.integer(1)) and not I.positive(I.integer(0))
+    assert I.nonnegative(I.integer(0)) and not I.nonnegative(I.sub(I.integer(0), third, 20))
+
+
 def test_pi_and_tan_bounds():
-    ctx = I.context(80)
-    lo, hi = I.endpoints(I.pi(ctx))
+    lo, hi = I.endpoints(I.pi(80))
     with mpmath.workprec(200):
         assert mpmath.mpf(lo.numerator) / lo.denominator < mpmath.pi < mpmath.mpf(hi.numerator) / hi.denominator
         for deg in (Fraction(1, 3), Fraction(5659893, 10**6), Fraction(44)):
-            t = I.tan_upper(ctx, deg)
+            t = I.tan_upper(deg, 80)
             assert mpmath.mpf(t.numerator) / t.denominator >= mpmath.tan(mpmath.pi * deg.numerator / deg.denominator / 180)
     with pytest.raises(ValueError):
-        I.tan_upper(ctx, Fraction(50))
+        I.tan_upper(Fraction(50))
 
 
 def test_interval_endpoints_are_exact_not_printed():
-    ctx = I.context(53)
-    x = I.exact(ctx, Fraction(1, 3))
+    x = I.exact(Fraction(1, 3), 53)
     lo, hi = I.endpoints(x)
     assert lo < Fraction(1, 3) < hi and lo.denominator & (lo.denominator - 1) == 0
 
