@@ -297,11 +297,14 @@ def mesh(
 
 
 def _refuse_inverted(points, tris, alpha, balance, keep_all_zero):
-    """Raise :class:`InvertedError` when an output triangle is clockwise or degenerate."""
-    p = points[tris]
-    area2 = ((p[:, 1, 0] - p[:, 0, 0]) * (p[:, 2, 1] - p[:, 0, 1])
-             - (p[:, 1, 1] - p[:, 0, 1]) * (p[:, 2, 0] - p[:, 0, 0]))
-    bad = int(np.count_nonzero(area2 <= 0))
+    """Raise :class:`InvertedError` when an output triangle is clockwise or degenerate
+    (in chunks, so that the check adds little to the peak memory)."""
+    bad = 0
+    for lo in range(0, tris.shape[0], 1 << 16):
+        p = points[tris[lo:lo + (1 << 16)]]
+        area2 = ((p[:, 1, 0] - p[:, 0, 0]) * (p[:, 2, 1] - p[:, 0, 1])
+                 - (p[:, 1, 1] - p[:, 0, 1]) * (p[:, 2, 0] - p[:, 0, 0]))
+        bad += int(np.count_nonzero(area2 <= 0))
     if bad:
         policy = "kept" if keep_all_zero else "dropped"
         raise InvertedError(
