@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 
-from .errors import MeshError
 
 __all__ = ["add_domain_arguments", "build_mesh", "certified_bound"]
 

@@ -69,15 +69,7 @@ class CaseSet:
     def build_both(cls, configs) -> tuple["CaseSet", "CaseSet"]:
         """The case sets for dropped and for kept all-zero triangles, in one pass: only
         the all-zero pattern yields cases whose three vertices all warp."""
-        table = {s: stencil(s, True) for s in PATTERNS}
-        per = []
-        for c in configs:
-            ks = set()
-            for s in PATTERNS:
-                for tri_refs in table[s]:
-                    options = [_vertex_options(r, s, c) for r in tri_refs]
-                    ks.update(canonical_rotation(list(o)) for o in itertools.product(*options))
-            per.append(ks)
+        per = [{k for s in PATTERNS for k in case_keys(c, s, True)} for c in configs]
         keep = cls._from(per)
         drop = cls._from([{k for k in ks if not _all_warp(k)} for ks in per])
         return drop, keep

@@ -14,6 +14,7 @@ import mpmath
 import sympy
 
 from .cases import CaseSet, scaled_endpoints
+from .intervals import decimal, round_down, round_up
 from .lattice import UNIT, fraction_str
 
 FORMAT = "gradedmesh-certificate/1"
@@ -69,7 +70,6 @@ def case_id(key) -> str:
 
 
 def _decimal_pair(lo: Fraction, hi: Fraction, digits: int = 12):
-    from .intervals import decimal, round_down, round_up
     return [decimal(round_down(lo, digits), digits), decimal(round_up(hi, digits), digits)]
 
 
@@ -100,7 +100,6 @@ def build(result, configs, cases: CaseSet, stats: dict) -> dict:
     """The certificate object for a certified :class:`prover.certify.Result`."""
     if not result.certified:
         raise ValueError("no positive bound at this alpha: nothing to certify")
-    from .intervals import decimal
     alpha = result.alpha
     theta = fraction_str(result.theta)
     policy = "keep" if result.keep_all_zero else "drop"

@@ -18,7 +18,7 @@ from collections import Counter
 from dataclasses import dataclass
 
 from . import fill
-from .lattice import SYMMETRIES, apply_point, apply_vector, det
+from .lattice import SYMMETRIES, UNIT, apply_point, apply_vector, det
 from .neighbourhood import LEAF, Square, neighbourhoods
 
 
@@ -47,7 +47,6 @@ class Configuration:
         ``"half"`` (legs are half leaf sides), read off the hypotenuse length."""
         (x0, y0), (x1, y1), (x2, y2) = self.triangle
         h2 = (x1 - x2) ** 2 + (y1 - y2) ** 2
-        from .lattice import UNIT
         return {2 * UNIT**2: "leg", UNIT**2: "side", UNIT**2 // 2: "half"}[h2]
 
 

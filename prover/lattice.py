@@ -33,7 +33,6 @@ def apply_vector(sym, v):
 
 def apply_point(sym, p):
     """Image of the point ``p`` under the symmetry ``sym`` of ``[0, UNIT]^2``."""
-    h = UNIT // 2
     x, y = apply_vector(sym, (2 * p[0] - UNIT, 2 * p[1] - UNIT))
     return ((x + UNIT) // 2, (y + UNIT) // 2)
 

@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 
 from .cases import scaled_endpoints
-from .certificate import case_id, config_id
+from .certificate import case_id, tools
 from .lattice import UNIT
 from .lemma import describe
 from .stencils import PATTERNS, stencil
@@ -238,5 +238,5 @@ def write_report(run, outdir: Path):
       "example exported from a real mesh by `python -m mesher configs`) are covered.")
     w("3. The test suite meshes random domains and checks every configuration is covered "
       "and every angle is above the certified bound.")
-    w("\nTools: " + ", ".join(f"{k} {v}" for k, v in __import__("prover.certificate", fromlist=["tools"]).tools().items()) + ".")
+    w("\nTools: " + ", ".join(f"{k} {v}" for k, v in tools().items()) + ".")
     (outdir / "REPORT.md").write_text("\n".join(L) + "\n")

@@ -16,7 +16,6 @@ import ast
 import copy
 import hashlib
 import importlib.util
-import itertools
 import json
 import math
 import random

@@ -13,7 +13,6 @@ from mesher.quadtree import (
     Quadtree,
     balance,
     is_balanced_brute,
-    leaves_from_split,
     root_depth,
     split_from_function,
     split_from_points,
@@ -283,7 +282,7 @@ def test_stencils_cover_the_inside_polygon(pattern):
     vals = np.array(pattern, dtype=float) * np.array([1.0, 1.3, 0.7])
     tri = np.array([[0, 1, 2]])
     sign = np.sign(vals).astype(np.int8)
-    keys, cuts, pts = [], [], [P]
+    keys, pts = [], [P]
     for k in range(3):
         a, b = k, (k + 1) % 3
         if sign[a] * sign[b] < 0:

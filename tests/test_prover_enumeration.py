@@ -6,7 +6,6 @@ import random
 import pytest
 
 from prover import fill
-from prover.enumeration import Configuration
 from prover.lattice import SYMMETRIES, UNIT
 from prover.neighbourhood import LEAF, Square, balanced, neighbourhoods
 from prover.pipeline import enumeration

@@ -13,7 +13,7 @@ from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from prover import certificate, intervals as I, lemma
-from prover.cases import CaseSet, scaled_endpoints
+from prover.cases import scaled_endpoints
 from prover.certify import certify, corner_products
 from prover.pipeline import PAPER_ALPHA, case_set, enumeration
 from prover.stencils import PATTERNS, stencil
