@@ -1,7 +1,8 @@
 """Tightness: the certified bound is the algorithm's true worst case, not only a safe one.
 
 From a certificate's limiting case we build a concrete input that the real mesher turns
-into a triangle within 0.01 degrees of the certified bound.
+into a triangle within 0.01 degrees of the certified bound (in practice within 1e-5).
+Two constructions cover the limiting cases of all eight certificates.
 
 The limiting case at the paper's alpha (and the improving family at the best alpha) is
 a side triangle ``(centre, (0,0), (1,0))`` of a split leaf ``L = [0,1]^2`` whose left
@@ -122,3 +123,68 @@ def test_certified_bound_is_approached(name, cert, case):
 def test_the_paper_alpha_is_limited_by_this_case():
     names = {name for name, _, _ in _certificates_with_this_limit()}
     assert {"corner-drop-alpha-0.309017.json", "edge-drop-alpha-0.309017.json"} <= names
+
+
+# The all-zero limiting case with kept all-zero triangles (alpha 0.309017): the side triangle
+# (centre, (0,0), (1,0)) of a split leaf with all three vertices warped — (0,0) up its
+# unsplit left side, (1,0) along the unsplit right neighbour's diagonal (1,1), the centre
+# towards (0,0).  Certificates list it mirrored, with the neighbour on the left; the mirror
+# image is what the mesher's lower-left-to-upper-right diagonal rule can produce.
+ALL_ZERO_KEY = [["warp", "0", "0", "-1", "1"], ["warp", "1", "0", "0", "1"],
+                ["warp", "1/2", "1/2", "1/2", "-1/2"]]
+
+
+def realise_all_zero(alpha: float, eps: float = 1e-9, balance: str = "corner"):
+    bbox, h_min, pts = (-2.0, -2.0, 2.0, 2.0), 0.5, np.array([[0.25, 1.25]])
+    probe = mesher.mesh(lambda x, y: np.full_like(np.asarray(x, float), -1.0), bbox, h_min,
+                        alpha=alpha, points=pts, balance=balance)
+    P, T = np.asarray(probe.background_points), np.asarray(probe.background_triangles)
+
+    def vid(x, y):
+        hit = np.flatnonzero((P[:, 0] == x) & (P[:, 1] == y))
+        assert hit.size == 1, f"no background vertex at {(x, y)}"
+        return hit[0]
+
+    f = alpha - eps                                   # every intended cut: just inside alpha
+    e = f / (1 - f)                                   # centre: root at f towards (0,0) = -1
+    values = -np.ones(len(P))
+    for q in [(1.0, 1.0), (0.5, 1.0)]:                # other neighbours of the centre: no
+        values[vid(*q)] = -0.5                        # competing candidate for it
+    values[vid(0.5, 0.5)] = e
+    values[vid(0.0, 1.0)] = 1 / f - 1                 # (0,0) warps up its left side
+    a = -0.99                                         # (1,0): inside, not a candidate of the centre
+    values[vid(1.0, 0.0)] = a
+    values[vid(2.0, 1.0)] = -a / f + a                # (1,0) warps along the diagonal (1,1)
+    assert e / (e - a) >= alpha                       # centre's edge to (1,0) does not compete
+    return mesher.mesh(piecewise_linear(P, T, values), bbox, h_min, alpha=alpha, points=pts,
+                       balance=balance, keep_all_zero=True)
+
+
+def _keep_certificates_with_all_zero_limit():
+    out = []
+    for path in sorted(CERTS.glob("*-keep-alpha-*.json")):
+        cert = json.loads(path.read_text())
+        limiting = set(cert["bound"]["limiting_cases"])
+        for case in cert["cases"]:
+            key = [[v["kind"], *v["point"], *(v.get("edge") or v.get("to") or [])]
+                   for v in case["vertices"]]
+            if case["id"] in limiting and any(r == ALL_ZERO_KEY for r in _rotations(key)):
+                out.append((path.name, cert, case))
+    return out
+
+
+@pytest.mark.parametrize("name,cert,case", _keep_certificates_with_all_zero_limit(),
+                         ids=lambda v: v if isinstance(v, str) else "")
+def test_all_zero_bound_is_approached(name, cert, case):
+    alpha = float(Fraction(cert["model"]["alpha"]))
+    bound = float(Fraction(cert["bound"]["degrees"]))
+    m = realise_all_zero(alpha, balance=cert["model"]["balance"])
+    smallest = float(m.angles().min())
+    print(f"{name}: certified {bound:.6f} deg, mesher {smallest:.9f}, gap {smallest - bound:.2e} deg")
+    assert smallest >= bound - 1e-9
+    assert smallest - bound < 0.01
+
+
+def test_the_all_zero_limit_is_found():
+    names = {name for name, _, _ in _keep_certificates_with_all_zero_limit()}
+    assert {"corner-keep-alpha-0.309017.json", "edge-keep-alpha-0.309017.json"} <= names
