@@ -33,20 +33,25 @@ def _rotations(key):
     return [key[k:] + key[:k] for k in range(3)]
 
 
-def _certificates_with_this_limit():
-    """Certificates in which the constructed case is within 0.01 deg of the bound (it is
-    the limiting case, or ties with it up to the alpha bisection's tolerance)."""
+def certificates_with(key, pattern="*-alpha-*.json"):
+    """``(name, certificate, case)`` for the certificates in which the case ``key`` is
+    within 0.01 deg of the bound (it is the limiting case, or ties with it up to the
+    alpha bisection's tolerance)."""
     out = []
-    for path in sorted(CERTS.glob("*-alpha-*.json")):
+    for path in sorted(CERTS.glob(pattern)):
         cert = json.loads(path.read_text())
         bound = Fraction(cert["bound"]["degrees"])
         for case in cert["cases"]:
-            key = [[v["kind"], *v["point"], *(v.get("edge") or v.get("to") or [])]
-                   for v in case["vertices"]]
-            if any(r == LIMITING_KEY for r in _rotations(key)):
+            k = [[v["kind"], *v["point"], *(v.get("edge") or v.get("to") or [])]
+                 for v in case["vertices"]]
+            if any(r == key for r in _rotations(k)):
                 if Fraction(case["witness"]["angle_degrees"][1]) - bound < Fraction(1, 100):
                     out.append((path.name, cert, case))
     return out
+
+
+def _certificates_with_this_limit():
+    return certificates_with(LIMITING_KEY)
 
 
 def piecewise_linear(points, triangles, values):
@@ -63,26 +68,42 @@ def piecewise_linear(points, triangles, values):
     return f
 
 
-def realise(alpha: float, eps: float = 1e-9, balance: str = "corner", keep: bool = False):
-    """Mesh the construction; returns the mesh and the output triangle at the corner."""
-    bbox, h_min, pts = (-2.0, -2.0, 2.0, 2.0), 0.5, np.array([[1.25, 0.25]])
-    probe = mesher.mesh(lambda x, y: np.full_like(np.asarray(x, float), -1.0), bbox, h_min,
-                        alpha=alpha, points=pts, balance=balance)
-    P, T = np.asarray(probe.background_points), np.asarray(probe.background_triangles)
+BOX, H_MIN = (-2.0, -2.0, 2.0, 2.0), 0.5
 
-    def vid(x, y):
-        hit = np.flatnonzero((P[:, 0] == x) & (P[:, 1] == y))
+
+class Background:
+    """The background triangulation that one selected point forces on the box (it does
+    not depend on f when the points are given), with vertex look-up by position."""
+
+    def __init__(self, point, alpha: float, balance: str):
+        self.points = np.array([point])
+        self.alpha, self.balance = alpha, balance
+        probe = mesher.mesh(lambda x, y: np.full_like(np.asarray(x, float), -1.0), BOX, H_MIN,
+                            alpha=alpha, points=self.points, balance=balance)
+        self.P = np.asarray(probe.background_points)
+        self.T = np.asarray(probe.background_triangles)
+
+    def vid(self, x, y) -> int:
+        hit = np.flatnonzero((self.P[:, 0] == x) & (self.P[:, 1] == y))
         assert hit.size == 1, f"no background vertex at {(x, y)}"
-        return hit[0]
+        return int(hit[0])
 
-    values = -np.ones(len(P))
+    def mesh(self, values, keep: bool):
+        return mesher.mesh(piecewise_linear(self.P, self.T, values), BOX, H_MIN,
+                           alpha=self.alpha, points=self.points, balance=self.balance,
+                           keep_all_zero=keep)
+
+
+def realise(alpha: float, eps: float = 1e-9, balance: str = "corner", keep: bool = False):
+    """Mesh the construction for the cut-and-warp limiting case."""
+    bg = Background((1.25, 0.25), alpha, balance)
+    vid = bg.vid
+    values = -np.ones(len(bg.P))
     a0 = -1.2
     values[vid(0.0, 0.0)] = a0
     values[vid(-1.0, 1.0)] = -a0 / (alpha - eps) + a0        # root at alpha - eps from (0,0)
     values[vid(0.5, 0.5)] = 1.0 / (alpha + eps) - 1.0        # root at alpha + eps from (1,0)
-    m = mesher.mesh(piecewise_linear(P, T, values), bbox, h_min, alpha=alpha, points=pts,
-                    balance=balance, keep_all_zero=keep)
-    return m
+    return bg.mesh(values, keep)
 
 
 def test_the_construction_has_the_intended_background():
@@ -135,19 +156,12 @@ ALL_ZERO_KEY = [["warp", "0", "0", "-1", "1"], ["warp", "1", "0", "0", "1"],
 
 
 def realise_all_zero(alpha: float, eps: float = 1e-9, balance: str = "corner"):
-    bbox, h_min, pts = (-2.0, -2.0, 2.0, 2.0), 0.5, np.array([[0.25, 1.25]])
-    probe = mesher.mesh(lambda x, y: np.full_like(np.asarray(x, float), -1.0), bbox, h_min,
-                        alpha=alpha, points=pts, balance=balance)
-    P, T = np.asarray(probe.background_points), np.asarray(probe.background_triangles)
-
-    def vid(x, y):
-        hit = np.flatnonzero((P[:, 0] == x) & (P[:, 1] == y))
-        assert hit.size == 1, f"no background vertex at {(x, y)}"
-        return hit[0]
-
+    """Mesh the construction for the all-zero limiting case (kept all-zero triangles)."""
+    bg = Background((0.25, 1.25), alpha, balance)
+    vid = bg.vid
     f = alpha - eps                                   # every intended cut: just inside alpha
     e = f / (1 - f)                                   # centre: root at f towards (0,0) = -1
-    values = -np.ones(len(P))
+    values = -np.ones(len(bg.P))
     for q in [(1.0, 1.0), (0.5, 1.0)]:                # other neighbours of the centre: no
         values[vid(*q)] = -0.5                        # competing candidate for it
     values[vid(0.5, 0.5)] = e
@@ -156,21 +170,11 @@ def realise_all_zero(alpha: float, eps: float = 1e-9, balance: str = "corner"):
     values[vid(1.0, 0.0)] = a
     values[vid(2.0, 1.0)] = -a / f + a                # (1,0) warps along the diagonal (1,1)
     assert e / (e - a) >= alpha                       # centre's edge to (1,0) does not compete
-    return mesher.mesh(piecewise_linear(P, T, values), bbox, h_min, alpha=alpha, points=pts,
-                       balance=balance, keep_all_zero=True)
+    return bg.mesh(values, keep=True)
 
 
 def _keep_certificates_with_all_zero_limit():
-    out = []
-    for path in sorted(CERTS.glob("*-keep-alpha-*.json")):
-        cert = json.loads(path.read_text())
-        limiting = set(cert["bound"]["limiting_cases"])
-        for case in cert["cases"]:
-            key = [[v["kind"], *v["point"], *(v.get("edge") or v.get("to") or [])]
-                   for v in case["vertices"]]
-            if case["id"] in limiting and any(r == ALL_ZERO_KEY for r in _rotations(key)):
-                out.append((path.name, cert, case))
-    return out
+    return certificates_with(ALL_ZERO_KEY, "*-keep-alpha-*.json")
 
 
 @pytest.mark.parametrize("name,cert,case", _keep_certificates_with_all_zero_limit(),
