@@ -266,26 +266,26 @@ def _affine(c: int, d: int, k: int) -> dict:
     return p
 
 
+def _accumulate(out: dict, mono, c) -> None:
+    """``out[mono] += c``, keeping no zero coefficients."""
+    v = out.get(mono, 0) + c
+    if v:
+        out[mono] = v
+    else:
+        out.pop(mono, None)
+
+
 def _add(p: dict, q: dict, sign: int = 1) -> dict:
     out = dict(p)
     for m, c in q.items():
-        v = out.get(m, 0) + sign * c
-        if v:
-            out[m] = v
-        else:
-            out.pop(m, None)
+        _accumulate(out, m, sign * c)
     return out
 
 
 def _mul(p: dict, q: dict) -> dict:
     out: dict = {}
     for (m, a), (n, b) in itertools.product(p.items(), q.items()):
-        mono = (m[0] + n[0], m[1] + n[1], m[2] + n[2])
-        v = out.get(mono, 0) + a * b
-        if v:
-            out[mono] = v
-        else:
-            out.pop(mono, None)
+        _accumulate(out, (m[0] + n[0], m[1] + n[1], m[2] + n[2]), a * b)
     return out
 
 

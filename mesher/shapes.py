@@ -126,28 +126,24 @@ def _merge_boxes(boxes):
     return (b[:, 0].min(), b[:, 1].min(), b[:, 2].max(), b[:, 3].max())
 
 
-def union(*shapes: Shape) -> Shape:
-    """Union: the minimum of the cut functions."""
-
+def _combine(op, shapes, name) -> Shape:
     def f(x, y):
         v = shapes[0](x, y)
         for s in shapes[1:]:
-            v = np.minimum(v, s(x, y))
+            v = op(v, s(x, y))
         return v
 
-    return Shape(f, _merge_boxes([s.bbox for s in shapes]), "union")
+    return Shape(f, _merge_boxes([s.bbox for s in shapes]), name)
+
+
+def union(*shapes: Shape) -> Shape:
+    """Union: the minimum of the cut functions."""
+    return _combine(np.minimum, shapes, "union")
 
 
 def intersection(*shapes: Shape) -> Shape:
     """Intersection: the maximum of the cut functions."""
-
-    def f(x, y):
-        v = shapes[0](x, y)
-        for s in shapes[1:]:
-            v = np.maximum(v, s(x, y))
-        return v
-
-    return Shape(f, _merge_boxes([s.bbox for s in shapes]), "intersection")
+    return _combine(np.maximum, shapes, "intersection")
 
 
 def difference(a: Shape, b: Shape) -> Shape:
