@@ -189,7 +189,12 @@ def assert_boundary_on_zero_set(m, f, rtol=4e-12) -> None:
     lo = p - rtol * d
     hi = p + rtol * d
     flo, fhi = f(lo[:, 0], lo[:, 1]), f(hi[:, 0], hi[:, 1])
-    assert ((np.sign(flo) * np.sign(fhi)) <= 0).all(), "a boundary point is not within tolerance of a root"
+    brackets = (np.sign(flo) * np.sign(fhi)) <= 0
+    # two roots closer than the tolerance (a sliver of the domain thinner than 1e-12 of an
+    # edge) need not bracket: then f at the point is tiny against f at the edge's ends
+    scale = np.abs(m.values[e[:, 0]]) + np.abs(m.values[e[:, 1]])
+    tiny = np.abs(f(p[:, 0], p[:, 1])) <= rtol * scale
+    assert (brackets | tiny).all(), "a boundary point is not within tolerance of a root"
 
 
 def assert_inside(m) -> None:

@@ -107,8 +107,16 @@ def test_images(img, bal, h, angle_record):
     assert m.points[:, 1].min() >= 0 and m.points[:, 1].max() <= H
 
 
+_SLIVER = [[0.3125, 0.0], [0.5, 1.1102230246251565e-16], [0.6581869214177796, 0.35956915395315225],
+           [0.16884447058379368, 0.26295968275246767], [0.02210537552115716, 0.311717183313767],
+           [-0.130045886420982, 0.28415544588302555], [-0.3093726551876392, 0.044100002518708506],
+           [0.5625, -1.1369734870667181e-15]]
+
+
 @FAST
 @given(dom=inside_domains, pts=selected_points(), h=h_mins, bal=balances)
+@example(dom=Domain(shapes.polygon(_SLIVER), BOX, 0.22157819376947144, True, "polygon with a sliver at a grid vertex"),
+         pts=np.array([[0.0, 0.0]]), h=0.25, bal="corner")
 def test_selected_points(dom, pts, h, bal, angle_record):
     m = _mesh_or_skip(dom.f, dom.bbox, h, points=pts, balance=bal)
     if m is None:
