@@ -21,12 +21,12 @@ class CoversInputError(ValueError):
 
 
 def _lattice(v, where: str) -> int:
+    if isinstance(v, bool):
+        raise CoversInputError(f"{where}: {v!r} is not a number")
     try:
-        q = Fraction(v) if isinstance(v, str) else Fraction(v).limit_denominator(10**9)
-    except (TypeError, ValueError, ZeroDivisionError):
+        q = Fraction(v)          # JSON floats are exact dyadics; strings may be "p/q"
+    except (TypeError, ValueError, ZeroDivisionError, OverflowError):
         raise CoversInputError(f"{where}: {v!r} is not a number") from None
-    if isinstance(v, float) and Fraction(v) != q:
-        q = Fraction(v)
     n = q * UNIT
     if n.denominator != 1:
         raise CoversInputError(f"{where}: {v!r} is not a multiple of 1/{UNIT}")

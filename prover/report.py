@@ -69,11 +69,6 @@ def draw_case(path: Path, key, alpha: Fraction, witness, title: str):
     fig, ax = plt.subplots(figsize=(5, 5))
     sq = np.array([[0, 0], [1, 0], [1, 1], [0, 1], [0, 0]], float)
     ax.plot(*sq.T, color="#bbbbbb", lw=1, ls="--", label="leaf L")
-    bg = []
-    for d in key:
-        bg.append(np.array(d[1], float) / UNIT)
-        if d[0] == "cut":
-            bg.append(np.array(d[2], float) / UNIT)
     for k, seg in enumerate(ends):
         ax.plot([seg[0][0], seg[1][0]], [seg[0][1], seg[1][1]], color="tab:blue", lw=4,
                 alpha=0.5, solid_capstyle="round")

@@ -54,6 +54,16 @@ def _mesh_or_skip(f, bbox, h, **kw):
         raise
 
 
+def _assert_paper_bound(m, label, angle_record):
+    """Conforming, and no angle below the paper's bound; the smallest is recorded and
+    fed to ``target``."""
+    assert_conforming(m)
+    smallest = float(m.angles().min())
+    angle_record.add(smallest, label)
+    target(-smallest, label="negated smallest angle")
+    assert smallest >= PAPER_BOUND, f"angle {smallest} below {PAPER_BOUND}"
+
+
 @FAST
 @given(dom=domains, h=h_mins, alpha=alphas, bal=balances, keep=st.booleans())
 @example(dom=Domain(shapes.disk((0.0, 0.0), 0.5), BOX, np.pi / 4, True, "dyadic disk"),
@@ -81,11 +91,7 @@ def test_min_angle_at_paper_alpha(dom, h, bal, keep, spacing, angle_record):
                       point_spacing=spacing)
     if m is None:
         return
-    assert_conforming(m)
-    smallest = float(m.angles().min())
-    angle_record.add(smallest, f"{dom.label}, h={h}, {bal}, keep_all_zero={keep}")
-    target(-smallest, label="negated smallest angle")
-    assert smallest >= PAPER_BOUND, f"angle {smallest} below {PAPER_BOUND}"
+    _assert_paper_bound(m, f"{dom.label}, h={h}, {bal}, keep_all_zero={keep}", angle_record)
 
 
 @FAST
@@ -184,8 +190,4 @@ def test_min_angle_at_paper_alpha_long(dom, h, bal, keep, angle_record):
     m = _mesh_or_skip(dom.f, dom.bbox, h, balance=bal, keep_all_zero=keep)
     if m is None:
         return
-    assert_conforming(m)
-    smallest = float(m.angles().min())
-    angle_record.add(smallest, f"{dom.label}, h={h}, {bal}, keep_all_zero={keep}")
-    target(-smallest, label="negated smallest angle")
-    assert smallest >= PAPER_BOUND
+    _assert_paper_bound(m, f"{dom.label}, h={h}, {bal}, keep_all_zero={keep}", angle_record)

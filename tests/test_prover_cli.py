@@ -39,6 +39,8 @@ def test_covers_any_orientation_and_vertex_order(tmp_path):
     ('[{"triangle": [[0,0],[0.3,0],[0,1]], "edges": [[],[],[]]}]', "multiple of 1/8"),
     ('[{"triangle": [[0,0],[1,0],[2,0]], "edges": [[],[],[]]}]', "degenerate"),
     ('[{"triangle": [[0,0],["x",0],[0,1]], "edges": [[],[],[]]}]', "not a number"),
+    ('[{"triangle": [[0,0],[1e999,0],[0,1]], "edges": [[],[],[]]}]', "not a number"),
+    ('[{"triangle": [[0,0],[true,0],[0,1]], "edges": [[],[],[]]}]', "not a number"),
 ])
 def test_covers_bad_input(tmp_path, capsys, text, needle):
     assert main(["covers", _write(tmp_path, None, text)]) == 2
