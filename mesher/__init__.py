@@ -10,7 +10,7 @@ Example::
 
 from .api import DEFAULT_ALPHA, mesh, mesh_image
 from .configs import configurations
-from .errors import BudgetError, InvertedError, MeshError
+from .errors import BudgetError, InvertedError, MeshError, PrecisionError
 from .mesh import Mesh
 from .quality import quality, triangle_angles
 
@@ -22,6 +22,7 @@ __all__ = [
     "MeshError",
     "BudgetError",
     "InvertedError",
+    "PrecisionError",
     "DEFAULT_ALPHA",
     "quality",
     "triangle_angles",

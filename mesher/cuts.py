@@ -103,7 +103,8 @@ def crossing_edges(triangles: np.ndarray, sign: np.ndarray) -> np.ndarray:
     return np.stack([keys // V, keys % V], axis=1)
 
 
-def find_roots(evaluate, pa, pb, fa, fb, rtol: float = ROOT_RTOL, max_iter: int = 400):
+def find_roots(evaluate, pa, pb, fa, fb, rtol: float = ROOT_RTOL, max_iter: int = 400,
+               direction=None):
     """Roots of f on segments ``pa[k] -> pb[k]`` with ``fa[k], fb[k]`` of opposite signs.
 
     Parameters
@@ -116,6 +117,10 @@ def find_roots(evaluate, pa, pb, fa, fb, rtol: float = ROOT_RTOL, max_iter: int 
         f at the ends, strictly opposite signs.
     rtol : float
         Stop when the bracket is at most ``rtol`` of the segment.
+    direction : ndarray, shape (n, 2), optional
+        ``pb - pa`` computed exactly elsewhere (the mesher passes the lattice edge
+        times the unit, so that far from the origin the points evaluated lie on the
+        lattice edge up to one rounding); default ``pb - pa``.
 
     Returns
     -------
@@ -130,7 +135,7 @@ def find_roots(evaluate, pa, pb, fa, fb, rtol: float = ROOT_RTOL, max_iter: int 
     side = np.zeros(n, dtype=np.int8)
     t_out = np.full(n, 0.5)
     active = np.arange(n)
-    d = pb - pa
+    d = pb - pa if direction is None else direction
     it = 0
     while active.size and it < max_iter:
         a, b, fA, fB = lo[active], hi[active], flo[active], fhi[active]

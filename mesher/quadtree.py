@@ -229,6 +229,8 @@ def _sample_cells(evaluate: Evaluator, origin, unit, i, j, s) -> np.ndarray:
 
     ``values[c, a, b]`` is f at ``corner + (a, b) * s / 2``.
     """
+    if i.size == 0:  # nothing detected at the level above: do not call f on empty arrays
+        return np.empty((0, 3, 3))
     half = s // 2
     off = np.arange(3, dtype=np.int64) * half
     X = (i * s)[:, None, None] + off[None, :, None] + np.zeros((1, 1, 3), dtype=np.int64)
@@ -240,7 +242,7 @@ def _sample_cells(evaluate: Evaluator, origin, unit, i, j, s) -> np.ndarray:
 
 def _detected(values: np.ndarray) -> np.ndarray:
     """A cell meets the zero set when a sample is 0 or samples of both signs occur."""
-    v = values.reshape(values.shape[0], -1)
+    v = values.reshape(values.shape[0], 9)
     return (v == 0).any(axis=1) | ((v < 0).any(axis=1) & (v > 0).any(axis=1))
 
 

@@ -54,7 +54,7 @@ class Warp:
     kept: np.ndarray
 
 
-def warp(points, sign, edges, t, cut_points, alpha: float) -> Warp:
+def warp(points, sign, edges, t, cut_points, alpha: float, lengths=None) -> Warp:
     """Warp the grid (see module notes).
 
     Parameters
@@ -71,11 +71,15 @@ def warp(points, sign, edges, t, cut_points, alpha: float) -> Warp:
         Cut point positions.
     alpha : float
         Warping parameter, ``0 < alpha < 1/2``.
+    lengths : ndarray (E,), optional
+        Edge lengths to rank candidates by (default: from ``points``).  The mesher
+        passes lattice lengths, so that its decisions do not depend on where the box
+        lies (far from the origin, float positions round the lengths differently).
     """
     V = points.shape[0]
     E = edges.shape[0]
     u, v = edges[:, 0], edges[:, 1]
-    length = np.hypot(*(points[v] - points[u]).T)
+    length = np.hypot(*(points[v] - points[u]).T) if lengths is None else lengths
     cu = t < alpha
     cv = (1.0 - t) < alpha
     idx = np.arange(E, dtype=np.int64)
