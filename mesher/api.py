@@ -317,13 +317,41 @@ def cut_points(evaluate, bg: Background, s: Settings) -> Cuts:
     u, v = edges[:, 0], edges[:, 1]
     direction = (bg.grid[v] - bg.grid[u]).astype(np.float64) * s.unit
     t = find_roots(evaluate, bg.world[u], bg.world[v], values[u], values[v], direction=direction)
+    _clamp_to_box(t, bg.grid, edges, s)
     cut = bg.frame.on_edges(bg.points, bg.grid, edges, t)
-    # f is positive outside the box, so every root is in the box: projecting onto the box
-    # moves a cut point closer to its root (roots on the box's sides).
+    # Then a last projection in the output coordinates, for the roundings of the conversion.
     (xmin, ymin, xmax, ymax), (x0, y0) = s.box, s.origin
     np.clip(cut[:, 0], xmin - x0, xmax - x0, out=cut[:, 0])
     np.clip(cut[:, 1], ymin - y0, ymax - y0, out=cut[:, 1])
     return Cuts(values, sign, edges, t, cut)
+
+
+def _clamp_to_box(t: np.ndarray, grid: np.ndarray, edges: np.ndarray, s: Settings) -> None:
+    """Clamp the parameters of edges leaving the box so that their points stay in it.
+
+    f is positive outside the box, so every root lies in it; but f is evaluated at
+    rounded positions, which far from the origin can put a sign change beyond the box's
+    side.  Clamping ``t`` moves such a cut point along its own edge (projecting it onto
+    the box would move it off the edge, out of the proof's model).  Lattice coordinates
+    are >= 0, so only the box's top and right sides can be crossed.
+    """
+    xmin, ymin, xmax, ymax = s.box
+    side = np.array([(xmax - xmin) / s.unit, (ymax - ymin) / s.unit])
+    gu, gv = grid[edges[:, 0]], grid[edges[:, 1]]
+    sel = np.flatnonzero(((gu > side) | (gv > side)).any(axis=1))
+    if sel.size == 0:
+        return
+    a = gu[sel].astype(np.float64)
+    d = gv[sel].astype(np.float64) - a
+    lo, hi = np.zeros(sel.size), np.ones(sel.size)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        lim = (side - a) / d                     # where the edge meets x = side_x, y = side_y
+    for k in range(2):
+        up, down = d[:, k] > 0, d[:, k] < 0
+        hi = np.where(up, np.minimum(hi, lim[:, k]), hi)
+        lo = np.where(down, np.maximum(lo, lim[:, k]), lo)
+    ok = lo <= hi
+    t[sel[ok]] = np.clip(t[sel[ok]], lo[ok], hi[ok])
 
 
 def warp_grid(bg: Background, cuts: Cuts, s: Settings) -> Warp:

@@ -31,7 +31,7 @@ import math
 
 import numpy as np
 
-__all__ = ["tan_upper", "failing_triangles"]
+__all__ = ["tan_upper", "failing_triangles", "in_range"]
 
 _U = 2.0 ** -53
 _C = 32.0 * _U
@@ -53,14 +53,19 @@ def tan_upper(degrees) -> float:
     return math.tan(math.radians(d)) * (1.0 + 2.0 ** -40)
 
 
-def _scaled(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def in_range(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The x and y columns, scaled by a power of two when the largest finite magnitude is
+    above ``2**300`` or below ``2**-300`` (exact, except into the subnormal range)."""
     x = np.ascontiguousarray(points[:, 0], dtype=np.float64)
     y = np.ascontiguousarray(points[:, 1], dtype=np.float64)
     if x.size == 0:
         return x, y
-    with np.errstate(invalid="ignore"):
-        big = float(max(np.abs(x).max(), np.abs(y).max()))
-    if np.isfinite(big) and big > 0 and not 2.0 ** -300 <= big <= 2.0 ** 300:
+    big = float(max(np.abs(x).max(), np.abs(y).max()))
+    if not np.isfinite(big):
+        with np.errstate(invalid="ignore"):
+            fin = np.isfinite(x) & np.isfinite(y)
+        big = float(max(np.abs(x[fin]).max(initial=0.0), np.abs(y[fin]).max(initial=0.0)))
+    if big > 0 and not 2.0 ** -300 <= big <= 2.0 ** 300:
         e = -math.frexp(big)[1]
         x, y = np.ldexp(x, e), np.ldexp(y, e)
     return x, y
@@ -76,7 +81,7 @@ def failing_triangles(points: np.ndarray, triangles: np.ndarray, tan_bound: floa
     t = float(tan_bound)
     if not 0.0 <= t <= 1.0:
         raise ValueError(f"tan_bound must lie in [0, 1], got {tan_bound!r}")
-    px, py = _scaled(points)
+    px, py = in_range(points)
     bad = []
     M = triangles.shape[0]
     with np.errstate(all="ignore"):

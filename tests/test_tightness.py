@@ -33,10 +33,20 @@ def _rotations(key):
     return [key[k:] + key[:k] for k in range(3)]
 
 
+_WITH: dict = {}
+
+
 def certificates_with(key, pattern="*-alpha-*.json"):
     """``(name, certificate, case)`` for the certificates in which the case ``key`` is
     within 0.01 deg of the bound (it is the limiting case, or ties with it up to the
-    alpha bisection's tolerance)."""
+    alpha bisection's tolerance); read once per key and pattern."""
+    memo = (json.dumps(key), pattern)
+    if memo not in _WITH:
+        _WITH[memo] = _certificates_with(key, pattern)
+    return _WITH[memo]
+
+
+def _certificates_with(key, pattern):
     out = []
     for path in sorted(CERTS.glob(pattern)):
         cert = json.loads(path.read_text())
@@ -88,13 +98,19 @@ class Background:
         assert hit.size == 1, f"no background vertex at {(x, y)}"
         return int(hit[0])
 
-    def mesh(self, values, keep: bool):
-        return mesher.mesh(piecewise_linear(self.P, self.T, values), BOX, H_MIN,
-                           alpha=self.alpha, points=self.points, balance=self.balance,
-                           keep_all_zero=keep)
+    def mesh(self, values, keep: bool, offset: float = 0.0, scale: float = 1.0):
+        """The construction's mesh; with ``offset`` and ``scale`` the whole input is mapped
+        by ``p -> offset + scale * p`` (box, h_min, selected point and cut function)."""
+        f = piecewise_linear(self.P, self.T, values)
+        if (offset, scale) != (0.0, 1.0):
+            f = (lambda g: lambda x, y: g((x - offset) / scale, (y - offset) / scale))(f)
+        return mesher.mesh(f, tuple(offset + scale * b for b in BOX), scale * H_MIN,
+                           alpha=self.alpha, points=offset + scale * self.points,
+                           balance=self.balance, keep_all_zero=keep)
 
 
-def realise(alpha: float, eps: float = 1e-9, balance: str = "corner", keep: bool = False):
+def realise(alpha: float, eps: float = 1e-9, balance: str = "corner", keep: bool = False,
+            offset: float = 0.0, scale: float = 1.0):
     """Mesh the construction for the cut-and-warp limiting case."""
     bg = Background((1.25, 0.25), alpha, balance)
     vid = bg.vid
@@ -103,7 +119,7 @@ def realise(alpha: float, eps: float = 1e-9, balance: str = "corner", keep: bool
     values[vid(0.0, 0.0)] = a0
     values[vid(-1.0, 1.0)] = -a0 / (alpha - eps) + a0        # root at alpha - eps from (0,0)
     values[vid(0.5, 0.5)] = 1.0 / (alpha + eps) - 1.0        # root at alpha + eps from (1,0)
-    return bg.mesh(values, keep)
+    return bg.mesh(values, keep, offset, scale)
 
 
 def test_the_construction_has_the_intended_background():
@@ -155,7 +171,8 @@ ALL_ZERO_KEY = [["warp", "0", "0", "-1", "1"], ["warp", "1", "0", "0", "1"],
                 ["warp", "1/2", "1/2", "1/2", "-1/2"]]
 
 
-def realise_all_zero(alpha: float, eps: float = 1e-9, balance: str = "corner"):
+def realise_all_zero(alpha: float, eps: float = 1e-9, balance: str = "corner",
+                     offset: float = 0.0, scale: float = 1.0):
     """Mesh the construction for the all-zero limiting case (kept all-zero triangles)."""
     bg = Background((0.25, 1.25), alpha, balance)
     vid = bg.vid
@@ -170,7 +187,7 @@ def realise_all_zero(alpha: float, eps: float = 1e-9, balance: str = "corner"):
     values[vid(1.0, 0.0)] = a
     values[vid(2.0, 1.0)] = -a / f + a                # (1,0) warps along the diagonal (1,1)
     assert e / (e - a) >= alpha                       # centre's edge to (1,0) does not compete
-    return bg.mesh(values, keep=True)
+    return bg.mesh(values, True, offset, scale)
 
 
 def _keep_certificates_with_all_zero_limit():
