@@ -263,3 +263,15 @@ def test_random_images_with_no_starting_grid_raise_only_mesh_errors(seed, shape,
     except MeshError:
         return
     assert_conforming(m)
+
+
+def test_the_reported_bound_is_each_certificates():
+    from strategies import certificates
+
+    for c in certificates():
+        got = certified_bound(float(c.alpha), c.balance, c.keep)
+        assert got is not None and got.degrees == c.degrees and got.source == c.name
+    assert certified_bound(0.3, "corner", False) is None
+    m = mesher.mesh(shapes.disk((0.0, 0.0), 0.6), (-1, -1, 1, 1), 0.1, alpha=0.3)
+    assert m.stats["angle_bound"] == 0.0 and (m.areas() > 0).all()
+
