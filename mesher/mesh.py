@@ -6,6 +6,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from . import boundary as _boundary
 from . import io as _io
 from .quadtree import Quadtree
 from .quality import quality as _quality
@@ -133,10 +134,28 @@ class Mesh:
         return np.stack([keys // n, keys % n], axis=1), counts
 
     def boundary_edges(self) -> np.ndarray:
-        """Edges used by one triangle only, ``(B, 2)``."""
+        """Edges used by one triangle only, ``(B, 2)`` (sorted ends, sorted rows)."""
         e, c = self.edges()
         return e[c == 1]
 
-    def write(self, path) -> None:
-        """Write the mesh; the format follows the extension (.vtu, .msh, .xdmf, .node/.ele)."""
-        _io.write(path, self.points, self.triangles)
+    def boundary_vertices(self) -> np.ndarray:
+        """Sorted indices of the points on the boundary."""
+        return _boundary.boundary_vertices(self.triangles, self.points.shape[0])
+
+    def boundary_loops(self) -> list[np.ndarray]:
+        """The boundary components as closed loops of point indices, domain on the left:
+        outer boundaries counter-clockwise, holes clockwise; outer loops first, then
+        holes, by decreasing area.  See :func:`mesher.boundary.boundary_loops`."""
+        return _boundary.boundary_loops(self.points, self.triangles)
+
+    def write(self, path, *, staged=None) -> None:
+        """Write the mesh; the format follows the extension (.vtu .vtk .msh .xdmf .node/.ele).
+
+        ``.msh`` is Gmsh 4.1 with the physical surface ``domain`` and one physical curve
+        ``boundary_k`` per boundary loop; ``.vtu``/``.vtk`` carry the point data
+        ``point_kind`` and ``boundary`` (0 inside, k on loop k); ``.node`` carries the
+        same boundary marker.  Files appear only when complete (see :mod:`mesher.io`).
+        """
+        loops = self.boundary_loops()
+        _io.write(path, self.points, self.triangles, loops=loops,
+                  point_data={"point_kind": self.point_kind}, staged=staged)

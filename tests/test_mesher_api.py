@@ -208,7 +208,7 @@ def test_node_ele_format(tmp_path):
     m.write(str(tmp_path / "a.node"))
     node = (tmp_path / "a.node").read_text().splitlines()
     ele = (tmp_path / "a.ele").read_text().splitlines()
-    assert node[0].split() == [str(m.points.shape[0]), "2", "0", "0"]
+    assert node[0].split() == [str(m.points.shape[0]), "2", "0", "1"]  # one boundary marker
     assert ele[0].split() == [str(m.triangles.shape[0]), "3", "0"]
     assert ele[1].split()[0] == "1" and int(ele[1].split()[1]) == m.triangles[0, 0] + 1
 
