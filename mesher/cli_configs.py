@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import json
 
-from .cli_common import add_domain_arguments, build_mesh
+from .cli_common import add_domain_arguments, build_mesh, check_domain_arguments
 
 
 def add_parser(sub) -> None:
@@ -15,12 +15,20 @@ def add_parser(sub) -> None:
 
 
 def run(args) -> int:
+    from .atomic import Staged
     from .configs import configurations
+    from .io import check_path
+    from .progress import Ticker, wanted
 
-    m = build_mesh(args)
-    cfg = configurations(m)
-    with open(args.output, "w", encoding="utf-8") as fh:
-        json.dump(cfg, fh, separators=(",", ":"))
-        fh.write("\n")
+    out = check_path(args.output, (".json",), "configurations file")
+    f = check_domain_arguments(args)
+    with Ticker(wanted(args.progress)) as tick:
+        tick.phase("meshing")
+        m = build_mesh(args, f)
+        tick.phase("configurations")
+        cfg = configurations(m)
+        with Staged() as st, open(st.path(out), "w", encoding="utf-8") as fh:
+            json.dump(cfg, fh, separators=(",", ":"))
+            fh.write("\n")
     print(f"{len(cfg)} configurations written to {args.output}")
     return 0

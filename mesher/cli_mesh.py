@@ -1,16 +1,21 @@
-"""``mesher mesh``: mesh a built-in shape or an image, write it, print its quality."""
+"""``mesher mesh``: mesh a domain, write it, print its quality and certified bound.
+
+Output paths are checked (extension, directory) before any work; the files are
+written under temporary names and renamed together at the end, so a failure leaves
+nothing behind.
+"""
 
 from __future__ import annotations
 
-from .cli_common import add_domain_arguments, build_mesh, certified_bound
+from .cli_common import add_domain_arguments, build_mesh, certified_bound, check_domain_arguments
 
 
 def add_parser(sub) -> None:
     p = sub.add_parser("mesh", help="mesh a domain and print a quality summary")
     add_domain_arguments(p)
     p.add_argument("-o", "--output", metavar="FILE",
-                   help="write the mesh (.vtu, .msh, .xdmf, .node/.ele)")
-    p.add_argument("--png", metavar="FILE", help="write a picture of the mesh")
+                   help="write the mesh (.vtu .vtk .msh .xdmf .node/.ele)")
+    p.add_argument("--png", metavar="FILE", help="write a picture of the mesh (.png)")
     p.set_defaults(run=run)
 
 
@@ -23,13 +28,26 @@ def summary(m, bound_text: str) -> str:
 
 
 def run(args) -> int:
-    m = build_mesh(args)
-    if args.output:
-        m.write(args.output)
-    if args.png:
-        from .figures import save_mesh_png
+    from .atomic import Staged
+    from .io import check_path
+    from .progress import Ticker, wanted
 
-        save_mesh_png(m, args.png)
-    text, _ = certified_bound(m.alpha, m.balance, m.keep_all_zero)
+    out = check_path(args.output) if args.output else None
+    png = check_path(args.png, (".png",), "picture") if args.png else None
+    f = check_domain_arguments(args)
+    with Ticker(wanted(args.progress)) as tick:
+        tick.phase("meshing")
+        m = build_mesh(args, f)
+        if out or png:
+            tick.phase("writing")
+            with Staged() as st:
+                if out:
+                    m.write(out, staged=st)
+                if png:
+                    from .figures import save_mesh_png
+
+                    save_mesh_png(m, st.path(png))
+        tick.phase(f"certified bound for alpha={m.alpha}")
+        text, _ = certified_bound(m.alpha, m.balance, m.keep_all_zero)
     print(summary(m, text))
     return 0

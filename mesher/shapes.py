@@ -17,6 +17,7 @@ __all__ = [
     "ellipse",
     "rectangle",
     "polygon",
+    "polygons",
     "union",
     "intersection",
     "difference",
@@ -79,12 +80,7 @@ def rectangle(lo=(0.0, 0.0), hi=(1.0, 1.0), margin=0.05) -> Shape:
     return Shape(f, _grow((x0, y0, x1, y1), margin), "rectangle")
 
 
-def polygon(vertices, margin=0.05) -> Shape:
-    """Simple polygon; f is the signed distance to its boundary (negative inside).
-
-    Loops over the polygon's edges (not over points): each pass is vectorized
-    over all query points.
-    """
+def _ring_edges(vertices):
     V = np.asarray(vertices, dtype=np.float64)
     if V.ndim != 2 or V.shape[1] != 2 or V.shape[0] < 3:
         raise ValueError("polygon needs an array of at least 3 vertices (n, 2)")
@@ -94,7 +90,10 @@ def polygon(vertices, margin=0.05) -> Shape:
     A, B = A[keep], B[keep]
     if A.shape[0] < 3:
         raise ValueError("polygon needs at least 3 distinct vertices")
+    return A, B
 
+
+def _polygon_f(A, B):
     def f(x, y):
         x = np.asarray(x, dtype=np.float64)
         y = np.asarray(y, dtype=np.float64)
@@ -117,8 +116,34 @@ def polygon(vertices, margin=0.05) -> Shape:
         d = np.sqrt(d2)
         return np.where(inside, -d, d)
 
+    return f
+
+
+def polygon(vertices, margin=0.05) -> Shape:
+    """Simple polygon; f is the signed distance to its boundary (negative inside).
+
+    Loops over the polygon's edges (not over points): each pass is vectorized
+    over all query points.
+    """
+    A, B = _ring_edges(vertices)
+    V = np.asarray(vertices, dtype=np.float64)
     lo, hi = V.min(axis=0), V.max(axis=0)
-    return Shape(f, _grow((lo[0], lo[1], hi[0], hi[1]), margin), "polygon")
+    return Shape(_polygon_f(A, B), _grow((lo[0], lo[1], hi[0], hi[1]), margin), "polygon")
+
+
+def polygons(rings, margin=0.05) -> Shape:
+    """Several closed rings by the even-odd rule (a point is inside when it is inside an
+    odd number of rings: a ring inside another is a hole); f is the signed distance to
+    the nearest ring, negative inside.  Orientation of the rings does not matter."""
+    rings = list(rings)
+    if not rings:
+        raise ValueError("polygons needs at least one ring")
+    edges = [_ring_edges(r) for r in rings]
+    A = np.concatenate([a for a, _ in edges])
+    B = np.concatenate([b for _, b in edges])
+    V = np.concatenate([np.asarray(r, dtype=np.float64) for r in rings])
+    lo, hi = V.min(axis=0), V.max(axis=0)
+    return Shape(_polygon_f(A, B), _grow((lo[0], lo[1], hi[0], hi[1]), margin), "polygons")
 
 
 def _merge_boxes(boxes):

@@ -11,7 +11,6 @@ import platform
 from fractions import Fraction
 
 import mpmath
-import sympy
 
 from .cases import CaseSet, scaled_endpoints
 from .intervals import decimal, round_down, round_up
@@ -92,6 +91,8 @@ def case_json(key, alpha: Fraction, witness) -> dict:
 
 
 def tools() -> dict:
+    import sympy  # here, not at import: the bound lookup must not pay for sympy
+
     return {"python": platform.python_version(), "mpmath": mpmath.__version__,
             "sympy": sympy.__version__, "prover": VERSION}
 

@@ -15,21 +15,28 @@ from __future__ import annotations
 from fractions import Fraction
 from functools import lru_cache
 
-import sympy as sp
 
-S = sp.symbols("s0:3")
-T = sp.Symbol("t", nonnegative=True)
-_E = [sp.symbols(f"e{k}x e{k}y") for k in range(3)]
-_D = [sp.symbols(f"d{k}x d{k}y") for k in range(3)]
+@lru_cache(maxsize=1)
+def _symbols():
+    """sympy and the symbols, imported on first use (looking a bound up needs neither)."""
+    import sympy as sp
+
+    S = sp.symbols("s0:3")
+    T = sp.Symbol("t", nonnegative=True)
+    E = [sp.symbols(f"e{k}x e{k}y") for k in range(3)]
+    D = [sp.symbols(f"d{k}x d{k}y") for k in range(3)]
+    return sp, S, T, E, D
 
 
 def _vertex(k):
+    _, S, _, _E, _D = _symbols()
     return [_E[k][0] + S[k] * _D[k][0], _E[k][1] + S[k] * _D[k][1]]
 
 
 @lru_cache(maxsize=1)
 def polynomials():
     """``{"cross": poly, "angle0": poly, ...}`` as sympy Polys in ``s0, s1, s2``."""
+    sp, S, T, _, _ = _symbols()
     P = [_vertex(k) for k in range(3)]
     out = {}
     u = [P[1][0] - P[0][0], P[1][1] - P[0][1]]
@@ -51,6 +58,7 @@ def square_coefficients():
     expression in ``d, t``.  Raises if any polynomial has degree > 2 in a parameter or a
     monomial with a square that also involves another parameter: that would break the
     lemma for every case, not just some."""
+    sp, S, T, _, _D = _symbols()
     out = {}
     for name, poly in polynomials().items():
         coeffs = []
@@ -87,6 +95,7 @@ def check(directions, t: Fraction) -> bool:
 
 def describe() -> dict:
     """The symbolic coefficients, for the report."""
+    sp = _symbols()[0]
     P = polynomials()
     out = {}
     for name, poly in P.items():

@@ -12,6 +12,16 @@ import os
 import pytest
 from hypothesis import settings
 
+@pytest.fixture(autouse=True, scope="session")
+def _bound_cache(tmp_path_factory):
+    """``prover.bound_for`` caches bounds certified for other alphas: keep the tests' in a
+    temporary directory, not in the user's cache (unless one is set explicitly)."""
+    with pytest.MonkeyPatch.context() as mp:
+        if "GRADEDMESH_CACHE_DIR" not in os.environ:
+            mp.setenv("GRADEDMESH_CACHE_DIR", str(tmp_path_factory.mktemp("bound-cache")))
+        yield
+
+
 if not os.environ.get("CI"):
     settings.register_profile("mesher-dev", deadline=None)
     settings.load_profile("mesher-dev")
