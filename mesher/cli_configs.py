@@ -22,8 +22,7 @@ def run(args) -> int:
 
     out = check_path(args.output, (".json",), "configurations file")
     f = check_domain_arguments(args)
-    with Ticker(wanted(args.progress)) as tick:
-        tick.phase("meshing")
+    with Ticker(wanted(args.progress), phase="meshing") as tick:
         m = build_mesh(args, f)
         tick.phase("configurations")
         cfg = configurations(m)

@@ -33,10 +33,9 @@ def run(args) -> int:
     from .progress import Ticker, wanted
 
     out = check_path(args.output) if args.output else None
-    png = check_path(args.png, (".png",), "picture") if args.png else None
+    png = check_path(args.png, (".png",), "picture file") if args.png else None
     f = check_domain_arguments(args)
-    with Ticker(wanted(args.progress)) as tick:
-        tick.phase("meshing")
+    with Ticker(wanted(args.progress), phase="meshing") as tick:
         m = build_mesh(args, f)
         if out or png:
             tick.phase("writing")

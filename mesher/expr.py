@@ -142,13 +142,16 @@ def parse_expr(text: str) -> Expression:
         raise ExprError("the expression is empty")
     if len(text) > MAX_LENGTH:
         raise ExprError(f"the expression is longer than {MAX_LENGTH} characters")
+    shown = repr(text) if len(text) <= 60 else repr(text[:57] + "...")
     try:
         tree = ast.parse(text.strip(), mode="eval")
     except SyntaxError as exc:
         col = f" at column {exc.offset}" if exc.offset else ""
-        raise ExprError(f"cannot parse {text!r}{col}: {exc.msg}") from None
-    except (ValueError, RecursionError, MemoryError) as exc:
-        raise ExprError(f"cannot parse {text!r}: {type(exc).__name__}") from None
+        raise ExprError(f"cannot parse {shown}{col}: {exc.msg}") from None
+    except (RecursionError, MemoryError):
+        raise ExprError("the expression is nested too deeply") from None
+    except ValueError as exc:
+        raise ExprError(f"cannot parse {shown}: {exc}") from None
     try:
         _check(tree, text.strip())
     except RecursionError:

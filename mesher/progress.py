@@ -33,7 +33,8 @@ class Ticker:
     """``with Ticker(enabled) as t: t.phase("meshing"); ...``"""
 
     def __init__(self, enabled: bool, stream=None, delay: float | None = None,
-                 interval: float = 0.25, line_interval: float = 5.0, prefix: str = "mesher"):
+                 interval: float = 0.25, line_interval: float = 5.0, prefix: str = "mesher",
+                 phase: str = "starting"):
         self.enabled = enabled
         self.stream = sys.stderr if stream is None else stream
         self.delay = DELAY if delay is None else delay
@@ -43,7 +44,7 @@ class Ticker:
         except (AttributeError, ValueError):
             self.tty = False
         self.interval = interval if self.tty else line_interval
-        self._phase = "starting"
+        self._phase = phase
         self._stop = threading.Event()
         self._thread = None
         self._shown = False
