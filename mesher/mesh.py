@@ -156,6 +156,5 @@ class Mesh:
         ``point_kind`` and ``boundary`` (0 inside, k on loop k); ``.node`` carries the
         same boundary marker.  Files appear only when complete (see :mod:`mesher.io`).
         """
-        loops = self.boundary_loops()
-        _io.write(path, self.points, self.triangles, loops=loops,
+        _io.write(path, self.points, self.triangles,
                   point_data={"point_kind": self.point_kind}, staged=staged)

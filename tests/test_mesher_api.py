@@ -197,7 +197,7 @@ def roundtrip(m, path):
     assert np.array_equal(tri, m.triangles)
 
 
-@pytest.mark.parametrize("ext", [".vtu", ".msh", ".xdmf", ".node", ".ele"])
+@pytest.mark.parametrize("ext", [".vtu", ".vtk", ".msh", ".xdmf", ".node", ".ele"])
 def test_write_read_roundtrip(tmp_path, ext):
     m = mesher.mesh(DISK, BOX, 0.2)
     roundtrip(m, str(tmp_path / f"mesh{ext}"))

@@ -262,3 +262,50 @@ def test_staged_is_all_or_nothing(tmp_path):
     umask = os.umask(0o022)
     os.umask(umask)
     assert mode == 0o666 & ~umask
+
+
+# ----------------------------------------------------------------------------- properties
+
+from hypothesis import given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+from strategies import images, smooth_functions  # noqa: E402
+
+
+def _check_loops(m):
+    loops = m.boundary_loops()
+    half = boundary_halfedges(m.triangles)
+    edges = [(int(a), int(b)) for lp in loops for a, b in zip(lp, np.roll(lp, -1))]
+    assert len(edges) == len(set(edges)) == half.shape[0]  # every boundary edge once
+    assert set(edges) == {tuple(e) for e in half.tolist()}
+    area = loop_areas(m.points, loops)
+    assert area.sum() == pytest.approx(m.area(), rel=1e-9, abs=1e-12)
+    holes = area < 0
+    assert not (holes[:-1] & ~holes[1:]).any()  # outer loops first
+    return loops
+
+
+@settings(max_examples=25)
+@given(img=images(max_side=12), h=st.sampled_from([1.0, 0.5]))
+def test_loops_of_random_images(img, h):
+    """Random binary and grey images: many components, holes and touching corners."""
+    image, level = img
+    try:
+        m = mesher.mesh_image(image, level, h_min=h)
+    except MeshError:
+        return  # an image with nothing inside is refused; tested elsewhere
+    _check_loops(m)
+
+
+@settings(max_examples=15)
+@given(dom=smooth_functions())
+def test_loops_and_gmsh_file_of_random_domains(tmp_path_factory, dom):
+    try:
+        m = mesher.mesh(dom.f, dom.bbox, 0.1)
+    except MeshError:
+        return
+    loops = _check_loops(m)
+    path = tmp_path_factory.mktemp("msh") / "r.msh"
+    m.write(path)
+    phys, _, xyz, el = parse_msh(path.read_text())
+    assert len(phys) == len(loops) + 1 and np.array_equal(el[(2, 1)], m.triangles)
