@@ -9,7 +9,6 @@ A failure therefore leaves neither partial files nor some outputs without the ot
 from __future__ import annotations
 
 import os
-import tempfile
 
 __all__ = ["Staged"]
 
@@ -28,6 +27,8 @@ class Staged:
 
     def path(self, final) -> str:
         """A fresh temporary file next to ``final``, renamed to it on success."""
+        import tempfile  # here: ``import mesher`` stays light
+
         final = os.fspath(final)
         d, base = os.path.split(os.path.abspath(final))
         ext = os.path.splitext(base)[1]
