@@ -129,3 +129,15 @@ def test_importing_the_prover_and_looking_up_skip_sympy():
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     assert r.stdout.strip() == "False"
+
+
+def test_neighbouring_alpha_is_not_read_from_the_certificate(tmp_path, monkeypatch):
+    """0.3090171 rounds to the file name of 0.309017's certificate; its model says no."""
+    monkeypatch.setenv(api.CACHE_ENV, str(tmp_path))
+    seen = []
+    monkeypatch.setattr(api, "certify_bound", lambda a, b, k: seen.append(a) or
+                        api.BoundInfo(a, b, k, None, (), "certified"))
+    bound_for.cache_clear()
+    assert api._certificate_path(Fraction("0.3090171"), "corner", False).is_file()
+    assert bound_for(0.3090171).source == "certified" and seen == [Fraction("0.3090171")]
+    bound_for.cache_clear()
