@@ -10,7 +10,6 @@ import subprocess
 import sys
 from pathlib import Path
 
-import pytest
 
 README = Path(__file__).resolve().parent.parent / "README.md"
 _FENCE = re.compile(r"(?:<!-- readme-test: (\w+)[^>]*-->\n)?```(python|sh)\n(.*?)\n```", re.S)
