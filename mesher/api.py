@@ -315,32 +315,38 @@ def _refuse_inverted(points, tris, alpha, balance, keep_all_zero):
 
 
 def mesh_image(image, level, *, h_min=1.0, **kwargs) -> Mesh:
-    """Triangle mesh of the pixels darker than ``level`` in a grey or binary image.
+    """Triangle mesh of the pixels darker than ``level`` in a grey, colour or binary image.
 
     Parameters
     ----------
     image : array (H, W) or (H, W, 3|4), or path
         Pixel values (bool, integer or float), or an image file read with
-        Pillow (converted to 8-bit grey unless it is a 16-bit or float image).
+        Pillow; colour, from an array or a file alike, becomes grey by the
+        ITU-R 601-2 luma weights (:func:`mesher.image.luma`).
     level : float
-        Threshold; inside is where the interpolated image is ``< level``.
+        Threshold; a pixel is inside when its grey value is ``< level``.
     h_min : float
         Smallest leaf side in pixels.
     **kwargs
-        Passed to :func:`mesh` (``alpha``, ``balance``, ``points``, ...).
+        Passed to :func:`mesh` (``alpha``, ``balance``, ``h_max``, ``size``,
+        ``points``, ``point_spacing``, ...).
 
     Notes
     -----
-    Pixel ``(row i, column j)`` of an ``H x W`` image is the sample at its centre
+    Pixel ``(row i, column j)`` of an ``H x W`` image has its centre at
     ``x = j + 0.5``, ``y = (H - 1 - i) + 0.5``: ``y`` points up, so the mesh looks
-    like the image.  The cut function is the bilinear interpolation of
-    ``image - level`` through the pixel centres (constant beyond the outermost
-    centres), on the box ``(0, 0, W, H)``.
+    like the image.  The cut function is ``-1`` at dark pixel centres and ``+1``
+    at the others, linear in between (:class:`mesher.image.PixelFunction`); the
+    selected points are the centres of the pixel-centre cells whose corners
+    differ (:func:`mesher.image.crossed_cells`), unless ``points`` is given.  At
+    ``h_min = 1`` (or ``1/2, 1/4, ...``) the centre of every dark pixel is a mesh
+    vertex or inside a mesh triangle, and no light pixel centre is.  The box is
+    :func:`mesher.image.image_box`; the mesh lies in ``[0, W] x [0, H]``.
     """
-    from .image import image_function, load_image
+    from .image import PixelFunction, dark_pixels, image_box, load_image, pixel_points
 
     img = load_image(image)
-    lv = _real("level", level)
-    f = image_function(img, lv)
-    H, W = img.shape
-    return mesh(f, (0.0, 0.0, float(W), float(H)), h_min, **kwargs)
+    dark = dark_pixels(img, level)
+    if kwargs.get("points") is None:
+        kwargs["points"] = pixel_points(dark, h_min, kwargs.get("point_spacing", 1.0))
+    return mesh(PixelFunction(dark), image_box(img.shape), h_min, **kwargs)

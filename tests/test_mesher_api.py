@@ -114,7 +114,10 @@ def test_image_function_pixel_centres():
     H, W = img.shape
     i, j = np.mgrid[0:H, 0:W]
     x, y = j + 0.5, (H - 1 - i) + 0.5
-    assert np.array_equal(f(x.ravel().astype(float), y.ravel().astype(float)), (img.astype(float) - 128).ravel())
+    v = f(x.ravel().astype(float), y.ravel().astype(float))
+    assert np.array_equal(v, np.where(img < 128, -1.0, 1.0).ravel())
+    # between a dark and a light centre the zero is on the shared pixel side
+    assert f(np.array([1.0]), np.array([3.5]))[0] == 0.0
 
 
 def test_image_orientation_L_shape():
@@ -164,7 +167,7 @@ def test_image_from_file_and_colour(tmp_path):
     "image,words",
     [
         (np.zeros((0, 4)), "empty"),
-        (np.full((4, 4), 7), "constant"),
+        (np.full((4, 4), 7), "no pixel is darker"),
         (np.zeros((4, 4, 2)), "shape"),
         (np.zeros(5), "shape"),
         (np.array([["a", "b"], ["c", "d"]]), "dtype"),
