@@ -11,7 +11,8 @@ from .cuts import CutFunction, crossing_edges, find_roots, signs
 from .errors import BudgetError, InvertedError, MeshError
 from .fill import fill
 from .mesh import POINT_CUT, POINT_GRID, POINT_WARPED, Mesh
-from .quadtree import Quadtree, balance as _balance, root_depth, split_from_function, split_from_points
+from .quadtree import Quadtree, root_depth, split_from_function, split_from_points
+from .sizing import refine_and_balance, size_rule
 from .stencils import apply_stencils
 from .warp import warp
 
@@ -79,6 +80,8 @@ def mesh(
     points=None,
     balance="corner",
     keep_all_zero=False,
+    h_max=None,
+    size=None,
     point_spacing=1.0,
     sample_depth=7,
     max_leaves=DEFAULT_MAX_LEAVES,
@@ -107,6 +110,15 @@ def mesh(
     keep_all_zero : bool
         Keep background triangles whose three vertices are 0 when f at their
         centroid is negative (default: drop them all).
+    h_max : float, optional
+        Largest leaf side (``>= h_min``) where the domain is.  ``None`` (default)
+        keeps the boundary grading: interior leaves as large as balance allows.
+    size : callable, optional
+        Wanted leaf side ``size(x, y)``, vectorized like ``f``, finite and
+        positive.  A leaf meeting the domain is split while its side exceeds the
+        smallest value at its 3 x 3 samples, clamped to ``[h_min, h_max]`` (see
+        :mod:`mesher.sizing`).  The tree is 2:1 balanced afterwards, so the
+        certified angle bounds hold.
     point_spacing : float
         With the default points: take one point per cell of side about
         ``point_spacing * h_min`` instead of refining everywhere (>= 1).
@@ -146,6 +158,7 @@ def mesh(
 
     user_f = CutFunction(f)
     box = (xmin, ymin, xmax, ymax)
+    sizing = size_rule(h, h_max, size, box)
     evaluate = _Clipped(user_f, box)
     probe_x = np.array([xmin, 0.5 * (xmin + xmax), xmax])
     probe_y = np.array([ymin, 0.5 * (ymin + ymax), ymax])
@@ -183,7 +196,7 @@ def mesh(
             root_finder=find_roots,
         )
     t1 = time.perf_counter()
-    split = _balance(split, depth, balance)
+    split = refine_and_balance(split, depth, balance, sizing, evaluate, origin, unit, int(max_leaves))
     n_leaves = 1 + 3 * sum(int(s.size) for s in split)
     if n_leaves > max_leaves:
         raise BudgetError(

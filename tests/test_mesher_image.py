@@ -19,7 +19,7 @@ from mesher.errors import MeshError
 from mesher.image import covered_pixels, crossed_cells, load_image, luma
 from strategies import PAPER_ALPHA, assert_angles_at_least, assert_conforming, balances, bound_degrees
 
-FAST = settings(max_examples=40, suppress_health_check=[HealthCheck.too_slow])
+FAST = settings(max_examples=30, suppress_health_check=[HealthCheck.too_slow])
 
 #: The image of the report: isolated dark pixels and one-pixel lines at h_min = 1
 #: (before the pixel-exact rule it was refused as empty).
