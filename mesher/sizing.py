@@ -97,7 +97,7 @@ def _must_split(rule: SizeRule, evaluate, origin, unit, depth, lev, keys) -> np.
     """Which level-``lev`` cells break the rule and meet the domain (see the module notes)."""
     out = np.zeros(keys.size, dtype=bool)
     side = unit * float(1 << (depth + 1 - lev))
-    if keys.size == 0 or side <= rule.h_min:
+    if keys.size == 0 or side <= rule.h_min or (rule.size is None and side <= rule.h_max):
         return out
     s = 1 << (depth + 1 - lev)
     n = 1 << lev
@@ -105,8 +105,8 @@ def _must_split(rule: SizeRule, evaluate, origin, unit, depth, lev, keys) -> np.
         k = keys[lo:lo + CHUNK]
         i, j = k >> lev, k & (n - 1)
         inside = (_sample_cells(evaluate, origin, unit, i, j, s).reshape(k.size, 9) <= 0).any(axis=1)
-        if side > rule.h_max or rule.size is None:
-            out[lo:lo + k.size] = inside & (side > rule.h_max)
+        if side > rule.h_max:
+            out[lo:lo + k.size] = inside
             continue
         if not inside.any():
             continue
