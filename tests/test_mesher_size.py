@@ -30,12 +30,11 @@ from strategies import (
     assert_angles_at_least,
     assert_conforming,
     assert_configurations_covered,
-    balances,
     bound_degrees,
     inside_domains,
 )
 
-SIZED = settings(max_examples=15, suppress_health_check=[HealthCheck.too_slow])
+SIZED = settings(max_examples=10, suppress_health_check=[HealthCheck.too_slow])
 EXAMPLE = Path(__file__).resolve().parent.parent / "examples" / "poisson_disk.py"
 
 
@@ -68,10 +67,11 @@ def assert_size_rule(m, f, h_max, size):
     return int(inside.sum())
 
 
+@pytest.mark.parametrize("bal", ["corner", "edge"])
 @SIZED
-@given(data=st.data(), dom=inside_domains, h=st.sampled_from([2 / 16, 2 / 32, 0.07]), bal=balances)
-@example(data=None, dom=Domain(shapes.disk((0.0, 0.0), 0.9), BOX, None, True, "disk"), h=2 / 32, bal="edge")
-def test_size_rule_and_certified_bound(data, dom, h, bal):
+@given(data=st.data(), dom=inside_domains, h=st.sampled_from([2 / 16, 2 / 32, 0.07]))
+@example(data=None, dom=Domain(shapes.disk((0.0, 0.0), 0.9), BOX, None, True, "disk"), h=2 / 32)
+def test_size_rule_and_certified_bound(bal, data, dom, h):
     """On random domains and sizes: the rule holds, the mesh is conforming and every
     angle is at least the certified bound of its balance mode."""
     if data is None:
