@@ -6,7 +6,8 @@ polygon Ω_h ⊂ Ω whose boundary is at most about h_b²/8 inside the circle (h
 edge length); u is about that much / 2 on ∂Ω_h, so the geometric error is O(h²), the same
 order as the P1 error: rate 2 is reachable.  Errors are measured on Ω_h:
 the L2 norm of u - u_h by quadrature with u evaluated exactly at the quadrature points,
-and the largest nodal error.
+and the largest nodal error; "gap" is how far the boundary edges' midpoints are inside
+the circle (the geometric error; u is about gap / 2 there).
 
 Needs scikit-fem (``pip install -e ".[fem]"``).  Run: ``python examples/poisson_disk.py``.
 """
@@ -55,8 +56,14 @@ def solve(h_min: float, h_max=None) -> dict:
     nodal = float(np.abs(uh - exact(m.points[:, 0], m.points[:, 1])).max())
     # the largest leaf that carries an output triangle (leaves outside the disk are left coarse)
     side = m.tree.size[m.background_leaf[m.triangle_source]] * m.tree.unit
+    # geometric error: how far inside the circle the boundary edges' midpoints are
+    # (max |u| on the mesh boundary is about half of it, and bounds its effect on u_h)
+    e = m.boundary_edges()
+    mid = 0.5 * (m.points[e[:, 0]] + m.points[e[:, 1]])
+    gap = float((1.0 - np.hypot(mid[:, 0], mid[:, 1])).max())
     return {
         "h_min": h_min,
+        "gap": gap,
         "h_max": h_max,
         "triangles": int(m.triangles.shape[0]),
         "largest_leaf": float(side.max()),
@@ -85,11 +92,11 @@ def main(argv=None) -> int:
         r = rates(rows)
         print(f"h_max = {'None (boundary grading only)' if ratio is None else f'{ratio} h_min'}")
         print(f"{'h_min':>9} {'largest leaf':>12} {'triangles':>9} {'L2 error':>10} {'rate':>5} "
-              f"{'nodal max':>10} {'min angle':>9}")
+              f"{'nodal max':>10} {'gap':>9} {'min angle':>9}")
         for k, row in enumerate(rows):
             rate = f"{r[k - 1]:5.2f}" if k else "    -"
             print(f"{row['h_min']:9.6f} {row['largest_leaf']:12.6f} {row['triangles']:9d} "
-                  f"{row['l2']:10.3e} {rate} {row['nodal']:10.3e} {row['min_angle']:9.4f}")
+                  f"{row['l2']:10.3e} {rate} {row['nodal']:10.3e} {row['gap']:9.2e} {row['min_angle']:9.4f}")
         print()
     return 0
 
