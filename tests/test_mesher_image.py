@@ -192,3 +192,23 @@ def test_camera_islands_are_kept():
     img = data.camera()
     m = mesher.mesh_image(img, 128)
     assert assert_pixel_exact(m, img) == int((img < 128).sum())
+
+
+def _in_mesh(m, x, y):
+    p = m.points[m.triangles]
+    q = np.array([x, y])
+    ok = np.ones(p.shape[0], dtype=bool)
+    for a in range(3):
+        e = p[:, (a + 1) % 3] - p[:, a]
+        ok &= e[:, 0] * (q[1] - p[:, a, 1]) - e[:, 1] * (q[0] - p[:, a, 0]) >= 0
+    return bool(ok.any())
+
+
+def test_corner_neighbours_join_on_one_diagonal_only():
+    """Dark pixels touching at a corner: joined across it on a lower-left to upper-right
+    diagonal (the pixel corner between them is in the mesh), not on the other one."""
+    up = np.array([[255, 0], [0, 255]], dtype=np.uint8)    # lower-left and upper-right dark
+    down = np.array([[0, 255], [255, 0]], dtype=np.uint8)  # upper-left and lower-right dark
+    assert _in_mesh(mesher.mesh_image(up, 128), 1.0, 1.0)
+    assert not _in_mesh(mesher.mesh_image(down, 128), 1.0, 1.0)
+    assert mesher.mesh_image(up, 128).area() > mesher.mesh_image(down, 128).area()
