@@ -31,7 +31,8 @@ from .cuts import CutFunction, crossing_edges, find_roots, signs
 from .errors import BudgetError, InvertedError, MeshError, PrecisionError
 from .fill import fill
 from .mesh import POINT_CUT, POINT_GRID, POINT_WARPED, Mesh
-from .quadtree import Quadtree, balance as _balance, root_depth, split_from_function, split_from_points
+from .quadtree import Quadtree, root_depth, split_from_function, split_from_points
+from .sizing import SizeRule, refine_and_balance, size_rule
 from .stencils import apply_stencils
 from .verify import failing_triangles, tan_upper
 from .warp import Warp, warp
@@ -133,6 +134,7 @@ class Settings:
     max_leaves: int
     origin: tuple[float, float]
     depth: int
+    sizing: SizeRule | None = None
 
     @property
     def unit(self) -> float:
@@ -147,7 +149,7 @@ class Settings:
 
 def check_settings(bbox, h_min, *, alpha=DEFAULT_ALPHA, points=None, balance="corner",
                    keep_all_zero=False, point_spacing=1.0, sample_depth=7,
-                   max_leaves=DEFAULT_MAX_LEAVES, origin=None) -> Settings:
+                   max_leaves=DEFAULT_MAX_LEAVES, origin=None, h_max=None, size=None) -> Settings:
     """Every parameter of :func:`mesh` but ``f``, checked (:class:`MeshError` naming the bad one)."""
     a = check_alpha(alpha)
     box = _check_bbox(bbox)
@@ -168,7 +170,8 @@ def check_settings(bbox, h_min, *, alpha=DEFAULT_ALPHA, points=None, balance="co
     P = _check_points(points, box)
     o = _check_origin(origin)
     depth = root_depth(width, height, h)
-    return Settings(box, h, a, balance, bool(keep_all_zero), P, ps, depth_0, leaves, o, depth)
+    sizing = size_rule(h, h_max, size, box)
+    return Settings(box, h, a, balance, bool(keep_all_zero), P, ps, depth_0, leaves, o, depth, sizing)
 
 
 class _Clipped:
@@ -247,7 +250,8 @@ def _frame_points(bg: "Background", cuts: "Cuts", w: Warp, source: np.ndarray, i
 
 
 def build_quadtree(evaluate, s: Settings) -> Quadtree:
-    """Stage 1: split where the selected points are (or the zero set of f), then balance."""
+    """Stage 1: split where the selected points are (or the zero set of f), refine to the
+    size rule if any, then balance."""
     unit = s.unit
     if s.points is not None:
         split = split_from_points((s.points - np.array(s.corner)) / unit, s.depth, s.max_leaves)
@@ -255,7 +259,7 @@ def build_quadtree(evaluate, s: Settings) -> Quadtree:
         split = split_from_function(evaluate, s.corner, unit, s.depth, sample_depth=s.sample_depth,
                                     point_spacing=s.point_spacing, max_leaves=s.max_leaves,
                                     root_finder=find_roots)
-    split = _balance(split, s.depth, s.balance)
+    split = refine_and_balance(split, s.depth, s.balance, s.sizing, evaluate, s.corner, unit, s.max_leaves)
     n_leaves = 1 + 3 * sum(int(a.size) for a in split)
     if n_leaves > s.max_leaves:
         raise BudgetError(
@@ -475,6 +479,8 @@ def mesh(
     points=None,
     balance="corner",
     keep_all_zero=False,
+    h_max=None,
+    size=None,
     point_spacing=1.0,
     sample_depth=7,
     max_leaves=DEFAULT_MAX_LEAVES,
@@ -504,6 +510,15 @@ def mesh(
     keep_all_zero : bool
         Keep background triangles whose three vertices are 0 when f at their
         centroid is negative (default: drop them all).
+    h_max : float, optional
+        Largest leaf side (``>= h_min``) where the domain is.  ``None`` (default)
+        keeps the boundary grading: interior leaves as large as balance allows.
+    size : callable, optional
+        Wanted leaf side ``size(x, y)``, vectorized like ``f``, finite and
+        positive.  A leaf meeting the domain is split while its side exceeds the
+        smallest value at its 3 x 3 samples, clamped to ``[h_min, h_max]`` (see
+        :mod:`mesher.sizing`).  The tree is 2:1 balanced afterwards, so the
+        certified angle bounds hold.
     point_spacing : float
         With the default points: take one point per cell of side about
         ``point_spacing * h_min`` instead of refining everywhere (>= 1).
@@ -536,7 +551,8 @@ def mesh(
     t0 = time.perf_counter()
     s = check_settings(bbox, h_min, alpha=alpha, points=points, balance=balance,
                        keep_all_zero=keep_all_zero, point_spacing=point_spacing,
-                       sample_depth=sample_depth, max_leaves=max_leaves, origin=origin)
+                       sample_depth=sample_depth, max_leaves=max_leaves, origin=origin,
+                       h_max=h_max, size=size)
     user_f, evaluate = cut_function(f, s)
     tree = build_quadtree(evaluate, s)
     t1 = time.perf_counter()
@@ -594,32 +610,38 @@ def mesh(
 
 
 def mesh_image(image, level, *, h_min=1.0, **kwargs) -> Mesh:
-    """Triangle mesh of the pixels darker than ``level`` in a grey or binary image.
+    """Triangle mesh of the pixels darker than ``level`` in a grey, colour or binary image.
 
     Parameters
     ----------
     image : array (H, W) or (H, W, 3|4), or path
         Pixel values (bool, integer or float), or an image file read with
-        Pillow (converted to 8-bit grey unless it is a 16-bit or float image).
+        Pillow; colour, from an array or a file alike, becomes grey by the
+        ITU-R 601-2 luma weights (:func:`mesher.image.luma`).
     level : float
-        Threshold; inside is where the interpolated image is ``< level``.
+        Threshold; a pixel is inside when its grey value is ``< level``.
     h_min : float
         Smallest leaf side in pixels.
     **kwargs
-        Passed to :func:`mesh` (``alpha``, ``balance``, ``points``, ...).
+        Passed to :func:`mesh` (``alpha``, ``balance``, ``h_max``, ``size``,
+        ``points``, ``point_spacing``, ...).
 
     Notes
     -----
-    Pixel ``(row i, column j)`` of an ``H x W`` image is the sample at its centre
+    Pixel ``(row i, column j)`` of an ``H x W`` image has its centre at
     ``x = j + 0.5``, ``y = (H - 1 - i) + 0.5``: ``y`` points up, so the mesh looks
-    like the image.  The cut function is the bilinear interpolation of
-    ``image - level`` through the pixel centres (constant beyond the outermost
-    centres), on the box ``(0, 0, W, H)``.
+    like the image.  The cut function is ``-1`` at dark pixel centres and ``+1``
+    at the others, linear in between (:class:`mesher.image.PixelFunction`); the
+    selected points are the centres of the pixel-centre cells whose corners
+    differ (:func:`mesher.image.crossed_cells`), unless ``points`` is given.  At
+    ``h_min = 1`` (or ``1/2, 1/4, ...``) the centre of every dark pixel is a mesh
+    vertex or inside a mesh triangle, and no light pixel centre is.  The box is
+    :func:`mesher.image.image_box`; the mesh lies in ``[0, W] x [0, H]``.
     """
-    from .image import image_function, load_image
+    from .image import PixelFunction, dark_pixels, image_box, load_image, pixel_points
 
     img = load_image(image)
-    lv = _real("level", level)
-    f = image_function(img, lv)
-    H, W = img.shape
-    return mesh(f, (0.0, 0.0, float(W), float(H)), h_min, **kwargs)
+    dark = dark_pixels(img, level)
+    if kwargs.get("points") is None:
+        kwargs["points"] = pixel_points(dark, h_min, kwargs.get("point_spacing", 1.0))
+    return mesh(PixelFunction(dark), image_box(img.shape), h_min, **kwargs)
