@@ -31,7 +31,8 @@ from pathlib import Path
 
 from .neighbourhood import BALANCE_MODES
 
-__all__ = ["BoundInfo", "bound_for", "parse_alpha", "cache_dir", "CERT_DIR"]
+__all__ = ["BoundInfo", "bound_for", "committed_bound", "certificate_path", "parse_alpha", "cache_dir",
+           "CERT_DIR"]
 
 CERT_DIR = Path(__file__).resolve().parent.parent / "certificates"
 CACHE_ENV = "GRADEDMESH_CACHE_DIR"
@@ -117,6 +118,19 @@ def _from_certificate(a: Fraction, balance: str, keep: bool) -> BoundInfo | None
     if Fraction(h["bound"]["degrees"]) != theta:
         raise ValueError(f"{path.name}: threshold and bound disagree")
     return BoundInfo(a, balance, keep, theta, tuple(h["bound"]["limiting_cases"]), "certificate")
+
+
+def committed_bound(alpha, balance: str = "corner", keep_all_zero: bool = False) -> BoundInfo | None:
+    """The bound of the committed certificate of exactly this alpha, mode and policy, or
+    ``None`` (only the certificate's header is read; nothing is certified)."""
+    if balance not in BALANCE_MODES:
+        return None
+    return _from_certificate(parse_alpha(alpha), balance, bool(keep_all_zero))
+
+
+def certificate_path(alpha, balance: str = "corner", keep_all_zero: bool = False) -> Path:
+    """Where the committed certificate for these settings would be."""
+    return _certificate_path(parse_alpha(alpha), balance, bool(keep_all_zero))
 
 
 @lru_cache(maxsize=8)
