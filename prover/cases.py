@@ -27,7 +27,12 @@ from .stencils import PATTERNS, stencil
 
 def canonical_rotation(descs):
     """The cyclic rotation of ``descs`` that is smallest (orientation is kept)."""
-    return min(tuple(descs[k:] + descs[:k]) for k in range(3))
+    a, b, c = descs
+    best = (a, b, c)
+    for r in ((b, c, a), (c, a, b)):
+        if r < best:
+            best = r
+    return best
 
 
 def _vertex_options(ref, signs, config):
@@ -49,7 +54,7 @@ def case_keys(config, signs, keep_all_zero: bool):
     out = []
     for tri_refs in stencil(signs, keep_all_zero):
         options = [_vertex_options(r, signs, config) for r in tri_refs]
-        out.extend(canonical_rotation(list(c)) for c in itertools.product(*options))
+        out.extend(map(canonical_rotation, itertools.product(*options)))
     return out
 
 
@@ -68,18 +73,44 @@ class CaseSet:
     @classmethod
     def build_both(cls, configs) -> tuple["CaseSet", "CaseSet"]:
         """The case sets for dropped and for kept all-zero triangles, in one pass: only
-        the all-zero pattern yields cases whose three vertices all warp."""
-        per = [{k for s in PATTERNS for k in case_keys(c, s, True)} for c in configs]
-        keep = cls._from(per)
-        drop = cls._from([{k for k in ks if not _all_warp(k)} for ks in per])
+        the all-zero pattern yields cases whose three vertices all warp.
+
+        The keys of one stencil triangle depend only on its vertices' option lists, which
+        recur across configurations: each distinct tuple of option lists is expanded once
+        (as provisional case numbers), and a configuration's cases are the union of those
+        sets."""
+        templates = [(s, refs) for s in PATTERNS for refs in stencil(s, True)]
+        number: dict = {}        # case key -> provisional number
+        expanded: dict = {}      # tuple of option lists -> frozenset of numbers
+        per = []
+        for c in configs:
+            mine = set()
+            for signs, refs in templates:
+                options = tuple(tuple(_vertex_options(r, signs, c)) for r in refs)
+                got = expanded.get(options)
+                if got is None:
+                    got = expanded[options] = frozenset(
+                        number.setdefault(k, len(number))
+                        for k in map(canonical_rotation, itertools.product(*options)))
+                mine |= got
+            per.append(mine)
+        keys = list(number)
+        keep = cls._from(keys, per)
+        all_warp = {n for n, k in enumerate(keys) if _all_warp(k)}
+        drop = cls._from(keys, [ks - all_warp for ks in per])
         return drop, keep
 
     @classmethod
-    def _from(cls, per) -> "CaseSet":
-        keys = sorted(set().union(*per))
-        index = {k: n for n, k in enumerate(keys)}
-        per_config = [np.array(sorted(index[k] for k in ks), dtype=np.int64) for ks in per]
-        return cls(keys, index, per_config)
+    def _from(cls, keys, per) -> "CaseSet":
+        """From provisional numbers into ``keys``: the used keys sorted, and each
+        configuration's sorted positions among them."""
+        used = sorted(set().union(*per), key=keys.__getitem__)
+        position = np.full(len(keys), -1, dtype=np.int64)
+        position[used] = np.arange(len(used))
+        sorted_keys = [keys[n] for n in used]
+        index = {k: n for n, k in enumerate(sorted_keys)}
+        per_config = [np.sort(position[np.fromiter(ks, np.int64, len(ks))]) for ks in per]
+        return cls(sorted_keys, index, per_config)
 
     def affine_endpoints(self):
         """Arrays ``A, B`` of shape (cases, 3, 2 ends, 2) in leaf units with every segment

@@ -9,6 +9,8 @@ import hashlib
 import json
 import platform
 from fractions import Fraction
+from functools import lru_cache
+from math import gcd
 
 import mpmath
 import sympy
@@ -37,8 +39,16 @@ def sha256_hex(obj) -> str:
     return hashlib.sha256(canonical_json(obj).encode("utf-8")).hexdigest()
 
 
+@lru_cache(maxsize=None)
 def lattice_str(v: int) -> str:
     return fraction_str(Fraction(v, UNIT))
+
+
+def ratio_str(n: int, d: int) -> str:
+    """``fraction_str(Fraction(n, d))`` for integers ``d > 0``, without the Fraction."""
+    g = gcd(n, d)
+    n, d = n // g, d // g
+    return f"{n}" if d == 1 else f"{n}/{d}"
 
 
 def point_json(p):
@@ -61,10 +71,19 @@ def config_json(config):
             "edges": [[point_json(e) for e in es] for es in config.edges]}
 
 
+@lru_cache(maxsize=None)
+def _config_json_shared(config):
+    """:func:`config_json`, computed once per configuration for every certificate that
+    lists it (read-only: only serialised)."""
+    return config_json(config)
+
+
+@lru_cache(maxsize=None)
 def config_id(config) -> str:
-    return "C" + sha256_hex(config_json(config))[:12]
+    return "C" + sha256_hex(_config_json_shared(config))[:12]
 
 
+@lru_cache(maxsize=None)
 def case_id(key) -> str:
     return "K" + sha256_hex(key_json(key))[:12]
 
@@ -83,8 +102,7 @@ def case_json(key, alpha: Fraction, witness) -> dict:
             v["edge"] = point_json(d[2])
         elif d[0] == "cut":
             v["to"] = point_json(d[2])
-        v["segment"] = [[fraction_str(Fraction(x, den)), fraction_str(Fraction(y, den))]
-                        for (x, y) in seg]
+        v["segment"] = [[ratio_str(x, den), ratio_str(y, den)] for (x, y) in seg]
         verts.append(v)
     return {"id": case_id(key), "vertices": verts,
             "witness": {"corner": list(witness.corner), "vertex": witness.vertex,
@@ -106,7 +124,7 @@ def build(result, configs, cases: CaseSet, stats: dict) -> dict:
     cfg_rows = []
     limiting = set(result.limiting)
     for c, idx, worst in zip(configs, cases.per_config, result.worst_per_config):
-        row = {"id": config_id(c), "kind": c.kind, **config_json(c),
+        row = {"id": config_id(c), "kind": c.kind, **_config_json_shared(c),
                "cases": int(len(idx)), "worst_case": case_id(cases.keys[worst])}
         cfg_rows.append((row, worst in limiting))
     obj = {

@@ -7,14 +7,17 @@ Steps, each of which the independent checker repeats in its own way:
    angle, found by exact comparison of cotangents;
 2. the global minimum is enclosed in degrees with the rigorous interval arctangent;
 3. a decimal bound ``theta`` just below it and a rational ``t >= tan(theta)`` are chosen;
-4. every endpoint combination of every case is re-evaluated in mpmath interval
-   arithmetic: orientation > 0 and ``cross - t dot >= 0`` at each vertex;
+4. every endpoint combination of every case is re-evaluated exactly (integers, as in
+   step 1): orientation > 0 and ``cross - t dot >= 0`` at each vertex;
 5. the endpoint lemma's hypothesis is checked for every case (:mod:`prover.lemma`).
 """
 from __future__ import annotations
 
 from dataclasses import dataclass, field
 from fractions import Fraction
+from functools import lru_cache
+
+import numpy as np
 
 from . import intervals as I
 from . import lemma
@@ -83,38 +86,48 @@ def exact_witnesses(cases: CaseSet, alpha: Fraction, progress=None):
     for key in cases.keys:
         ends = scaled_endpoints(key, alpha)
         best = None
+        bc = bd = 0
         for corner in CORNERS:
             cross, dots = corner_products(ends, corner)
             if cross <= 0:
                 best = None
                 break
             for v in range(3):
-                if best is None or smaller_angle(cross, dots[v], best.cross, best.dot):
-                    best = Witness(corner, v, cross, dots[v])
-        out.append(best)
+                d = dots[v]
+                if best is None or d * bc > bd * cross:      # smaller_angle, inlined
+                    best, bc, bd = (corner, v), cross, d
+        out.append(None if best is None else Witness(best[0], best[1], bc, bd))
         if progress:
             progress.advance()
     return out
 
 
-def interval_claims(prec: int, key, alpha: Fraction, t: Fraction) -> bool:
+@lru_cache(maxsize=1 << 16)
+def angle_enclosure(tan_angle, prec: int = 53) -> tuple:
+    """Exact endpoints of the rigorous enclosure, in degrees, of the angle whose tangent
+    ``cross / dot`` is ``tan_angle`` (``None`` for a right angle): the value of
+    :func:`prover.intervals.angle_degrees`, shared by the many cases (and certificates)
+    whose witnesses have the same angle."""
+    if tan_angle is None:
+        return I.endpoints(I.angle_degrees(Fraction(1), Fraction(0), prec))
+    if tan_angle > 0:
+        return I.endpoints(I.angle_degrees(tan_angle, Fraction(1), prec))
+    return I.endpoints(I.angle_degrees(-tan_angle, Fraction(-1), prec))
+
+
+def exact_claims(key, alpha: Fraction, t: Fraction) -> bool:
     """Orientation > 0 and every angle test ``cross - t dot >= 0`` at all 8 endpoint
-    combinations, in outward-rounded interval arithmetic from exact inputs."""
-    add, sub, mul = I.add, I.sub, I.mul
-    ends = [[(I.integer(x), I.integer(y)) for (x, y) in seg] for seg in scaled_endpoints(key, alpha)]
-    tn, td = I.integer(t.numerator), I.integer(t.denominator)
+    combinations, exactly: every input is an integer over one common denominator, so
+    integer arithmetic decides each sign (no rounding, no second precision)."""
+    tn, td = t.numerator, t.denominator
+    ends = scaled_endpoints(key, alpha)
     for corner in CORNERS:
-        a, b, c = (ends[k][corner[k]] for k in range(3))
-        e0 = (sub(b[0], a[0], prec), sub(b[1], a[1], prec))
-        e1 = (sub(c[0], b[0], prec), sub(c[1], b[1], prec))
-        e2 = (sub(a[0], c[0], prec), sub(a[1], c[1], prec))
-        cross = sub(mul(e0[0], e1[1], prec), mul(e0[1], e1[0], prec), prec)
-        if not I.positive(cross):
+        cross, dots = corner_products(ends, corner)
+        if cross <= 0:
             return False
-        tdc = mul(td, cross, prec)
-        for u, w in ((e0, e2), (e1, e0), (e2, e1)):
-            minus_dot = add(mul(u[0], w[0], prec), mul(u[1], w[1], prec), prec)
-            if not I.nonnegative(add(tdc, mul(tn, minus_dot, prec), prec)):
+        tdc = td * cross
+        for d in dots:
+            if tdc < tn * d:
                 return False
     return True
 
@@ -151,7 +164,7 @@ def certify(cases: CaseSet, alpha: Fraction, mode: str, keep_all_zero: bool,
     res.limiting = [k for k in range(n)
                     if not smaller_angle(b.cross, b.dot, wit[k].cross, wit[k].dot)]
     for w in wit:
-        w.enclosure = I.endpoints(I.angle_degrees(Fraction(w.cross), Fraction(w.dot), prec))
+        w.enclosure = angle_enclosure(Fraction(w.cross, w.dot) if w.dot else None, prec)
     lo, hi = wit[worst].enclosure
     res.min_enclosure = (I.round_down(lo, 12), I.round_up(hi, 12))
     theta = I.round_down(lo - Fraction(1, 10**9), BOUND_DIGITS)
@@ -159,22 +172,23 @@ def certify(cases: CaseSet, alpha: Fraction, mode: str, keep_all_zero: bool,
         raise CertificationError(f"minimum angle {float(lo)} is too small to certify")
     t = I.round_up(I.tan_upper(theta), TANGENT_DIGITS)
 
-    bar = Progress(f"interval claims {tag}", n, quiet)
+    bar = Progress(f"angle tests and lemma {tag}", n, quiet)
     for k, key in enumerate(cases.keys):
-        if not (interval_claims(prec, key, alpha, t)
-                or interval_claims(4 * prec, key, alpha, t)):
-            raise CertificationError(f"interval check failed for case {k} {key}")
+        if not exact_claims(key, alpha, t):
+            raise CertificationError(f"angle test failed for case {k} {key}")
         if not lemma.check(directions(key, alpha), t):
             raise CertificationError(f"lemma hypothesis fails for case {k} {key}")
         bar.advance()
     bar.close()
     res.theta, res.tangent = theta, t
-    res.worst_per_config = []
-    for idx in cases.per_config or []:
-        best = int(idx[0])
-        for k in idx[1:]:
-            k = int(k)
-            if smaller_angle(wit[k].cross, wit[k].dot, wit[best].cross, wit[best].dot):
-                best = k
-        res.worst_per_config.append(best)
+    res.worst_per_config = worst_per_config(wit, cases.per_config or [])
     return res
+
+
+def worst_per_config(wit, per_config) -> list:
+    """Per configuration, its case with the smallest angle (the first such position
+    when several tie): ranks of the exact cotangents, then one argmax per row."""
+    cots = [Fraction(w.dot, w.cross) for w in wit]
+    order = {q: r for r, q in enumerate(sorted(set(cots)))}
+    rank = np.fromiter((order[q] for q in cots), np.int64, len(cots))
+    return [int(idx[np.argmax(rank[idx])]) for idx in per_config]

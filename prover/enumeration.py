@@ -16,6 +16,7 @@ from __future__ import annotations
 import itertools
 from collections import Counter
 from dataclasses import dataclass
+from functools import lru_cache
 
 from . import fill
 from .lattice import SYMMETRIES, UNIT, apply_point, apply_vector, det
@@ -31,15 +32,10 @@ class Configuration:
     edges: tuple
 
     def transformed(self, sym) -> "Configuration":
-        tri = [apply_point(sym, p) for p in self.triangle]
-        eds = [tuple(sorted(apply_vector(sym, e) for e in es)) for es in self.edges]
-        if det(sym) < 0:  # keep counter-clockwise order, right angle first
-            tri = [tri[0], tri[2], tri[1]]
-            eds = [eds[0], eds[2], eds[1]]
-        return Configuration(tuple(tri), tuple(eds))
+        return Configuration(*_image(self.triangle, self.edges, sym))
 
     def canonical(self) -> "Configuration":
-        return min(self.transformed(s) for s in SYMMETRIES)
+        return Configuration(*min(_image(self.triangle, self.edges, s) for s in SYMMETRIES))
 
     @property
     def kind(self) -> str:
@@ -50,9 +46,40 @@ class Configuration:
         return {2 * UNIT**2: "leg", UNIT**2: "side", UNIT**2 // 2: "half"}[h2]
 
 
+@lru_cache(maxsize=None)
+def _point_image(sym, p):
+    return apply_point(sym, p)
+
+
+@lru_cache(maxsize=None)
+def _edges_image(sym, es):
+    return tuple(sorted(apply_vector(sym, e) for e in es))
+
+
+def _image(triangle, edges, sym):
+    """``(triangle, edges)`` of the image under ``sym`` (any lattice symmetry of the
+    leaf), kept counter-clockwise with the right angle first; memoised per point and
+    per edge star, which repeat across configurations."""
+    tri = [_point_image(sym, p) for p in triangle]
+    eds = [_edges_image(sym, es) for es in edges]
+    if det(sym) < 0:
+        tri = [tri[0], tri[2], tri[1]]
+        eds = [eds[0], eds[2], eds[1]]
+    return tuple(tri), tuple(eds)
+
+
 def _configurations_of(patch: tuple[Square, ...], mode: str):
     leaf = Square(*LEAF)
     known = patch + (leaf,)
+    q_states = {q: fill.states(q, known) for q in patch}
+    edges = {}          # (q, state, v) -> edges_at, shared by every triangle of L
+
+    def edges_at(q, st, v):
+        k = (q, st, v)
+        if k not in edges:
+            edges[k] = fill.edges_at(q, st, v, known)
+        return edges[k]
+
     for lstate in fill.states(leaf, known):
         for tri in fill.triangles(leaf, lstate, known):
             base = [set(fill.edges_at(leaf, lstate, v, known)) for v in tri]
@@ -60,8 +87,7 @@ def _configurations_of(patch: tuple[Square, ...], mode: str):
             for q in patch:
                 if not any(q.touches(Square(v[0], v[1], 0)) for v in tri):
                     continue
-                contribs = {tuple(fill.edges_at(q, st, v, known) for v in tri)
-                            for st in fill.states(q, known)}
+                contribs = {tuple(edges_at(q, st, v) for v in tri) for st in q_states[q]}
                 contribs.discard((frozenset(),) * 3)
                 if contribs:
                     options.append(sorted(contribs, key=lambda c: [sorted(x) for x in c]))

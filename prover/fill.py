@@ -14,6 +14,8 @@ Corners and sides are numbered counter-clockwise from the lower-left corner::
 """
 from __future__ import annotations
 
+from functools import lru_cache
+
 from .neighbourhood import Square
 
 SPLIT, D0, D1 = "split", "d0", "d1"
@@ -22,7 +24,19 @@ STATES = (SPLIT, D0, D1)
 
 def side_status(q: Square, side: int, leaves) -> bool | None:
     """Whether side ``side`` of ``q`` is split, or ``None`` when no known leaf lies
-    across it.  ``leaves`` are the other leaves whose positions are known."""
+    across it.  ``leaves`` are the other leaves whose positions are known.  Memoised
+    when ``leaves`` is a tuple (the enumeration asks the same question many times)."""
+    if isinstance(leaves, tuple):
+        return _side_status_cached(q, side, leaves)
+    return _side_status(q, side, leaves)
+
+
+@lru_cache(maxsize=1 << 14)
+def _side_status_cached(q: Square, side: int, leaves: tuple) -> bool | None:
+    return _side_status(q, side, leaves)
+
+
+def _side_status(q: Square, side: int, leaves) -> bool | None:
     c = q.corners()
     (ax, ay), (bx, by) = c[side], c[(side + 1) % 4]
     verdict = None

@@ -74,15 +74,29 @@ def square_coefficients():
 
 def check(directions, t: Fraction) -> bool:
     """True when every square coefficient is <= 0 for these exact segment directions
-    ``d_k`` (``(0, 0)`` for a fixed vertex) and threshold tangent ``t >= 0``."""
+    ``d_k`` (``(0, 0)`` for a fixed vertex) and threshold tangent ``t >= 0``.  The
+    coefficient of ``s_k^2`` depends only on ``d_k`` and ``t`` (checked by
+    :func:`square_coefficients`), so each distinct ``(k, d_k)`` is evaluated once per
+    ``t`` and the verdict reused by every case with that direction."""
+    t = Fraction(t)
     if t < 0:
         return False
-    for coeffs in square_coefficients().values():
-        for k, f in enumerate(coeffs):
-            dx, dy = directions[k]
-            if f(Fraction(dx), Fraction(dy), Fraction(t)) > 0:
-                return False
+    verdicts = _verdicts(t)
+    for k, (dx, dy) in enumerate(directions):
+        ok = verdicts.get((k, dx, dy))
+        if ok is None:
+            ok = verdicts[(k, dx, dy)] = all(
+                coeffs[k](Fraction(dx), Fraction(dy), t) <= 0
+                for coeffs in square_coefficients().values())
+        if not ok:
+            return False
     return True
+
+
+@lru_cache(maxsize=8)
+def _verdicts(t: Fraction) -> dict:
+    """``(k, dx, dy) -> every s_k^2 coefficient <= 0`` at this ``t``, filled by :func:`check`."""
+    return {}
 
 
 def describe() -> dict:

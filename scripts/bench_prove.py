@@ -1,0 +1,102 @@
+"""Benchmark ``make prove``: each phase's median over repeated runs, for one or more trees.
+
+Each run is ``python -m prover prove --quiet`` into a fresh temporary directory (the
+committed certificates are not touched), then the exact checker over what it wrote, as
+``make prove`` runs it (one process per balance mode).  Printed per tree: the median of
+every phase the prover reports, of the check, of the whole run, and the ratio to the
+first tree.  Give several trees (for example an unpacked ``git archive`` of an older
+commit, run with this same interpreter) to compare them side by side; runs alternate
+between the trees so that a change in the machine's load affects them alike.
+
+Usage: python scripts/bench_prove.py [--repeats N] [TREE ...]   (default: this checkout)
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import re
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent.parent
+PHASES = re.compile(r"^phase times: (.*)$", re.M)
+ITEM = re.compile(r"\s*(.+?) (\d+(?:\.\d+)?) s(?:,|$)")
+
+
+def check_wall(tree: Path, outdir: Path) -> float:
+    """The checker over ``outdir``, one process per balance mode, as ``make prove``."""
+    t0 = time.perf_counter()
+    procs = [subprocess.Popen([sys.executable, str(tree / "certificates" / "check.py"),
+                               *sorted(str(p) for p in outdir.glob(f"{mode}-*.json"))],
+                              stdout=subprocess.PIPE, text=True)
+             for mode in ("corner", "edge")]
+    outs = [p.communicate()[0] for p in procs]
+    if any(p.returncode for p in procs):
+        raise SystemExit(f"check failed in {tree}:\n" + "".join(outs))
+    return time.perf_counter() - t0
+
+
+def one_run(tree: Path) -> dict:
+    """Phase times (seconds) of one prove and check in ``tree``."""
+    env = dict(os.environ, PYTHONPATH=str(tree))
+    with tempfile.TemporaryDirectory() as tmp:
+        out = Path(tmp)
+        t0 = time.perf_counter()
+        proc = subprocess.run([sys.executable, "-m", "prover", "prove", "--quiet",
+                               "--outdir", str(out)], cwd=tree, env=env,
+                              capture_output=True, text=True)
+        prove = time.perf_counter() - t0
+        if proc.returncode:
+            raise SystemExit(f"prove failed in {tree}:\n{proc.stderr}")
+        m = PHASES.search(proc.stdout)
+        phases = {}
+        for name, value in ITEM.findall(m.group(1) if m else ""):
+            phases[name] = float(value)
+        phases["prove, process wall"] = prove
+        phases["check (2 processes)"] = check_wall(tree, out)
+        phases["total (prove + check)"] = prove + phases["check (2 processes)"]
+        return phases
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("trees", nargs="*", type=Path, default=[HERE])
+    p.add_argument("--repeats", type=int, default=3)
+    args = p.parse_args(argv)
+    trees = [t.resolve() for t in args.trees]
+    runs = {t: [] for t in trees}
+    for r in range(args.repeats):
+        for t in trees:
+            runs[t].append(one_run(t))
+            print(f"run {r + 1}/{args.repeats} {t.name}: "
+                  f"{runs[t][-1]['total (prove + check)']:.1f} s", file=sys.stderr)
+    names = []
+    for t in trees:
+        for run in runs[t]:
+            names += [n for n in run if n not in names]
+    med = {t: {n: statistics.median([r[n] for r in runs[t] if n in r] or [float("nan")])
+               for n in names} for t in trees}
+    width = max(len(n) for n in names)
+    cols = [t.name or str(t) for t in trees]
+    print(f"median of {args.repeats} runs, seconds (os.cpu_count() = {os.cpu_count()}, "
+          f"load average {os.getloadavg()[0]:.2f})")
+    head = f"{'phase':<{width}}  " + "  ".join(f"{c:>12}" for c in cols)
+    if len(trees) > 1:
+        head += "  " + "  ".join(f"{'ratio ' + c:>14}" for c in cols[1:])
+    print(head)
+    for n in names:
+        row = f"{n:<{width}}  " + "  ".join(f"{med[t][n]:12.2f}" for t in trees)
+        base = med[trees[0]][n]
+        if len(trees) > 1:
+            row += "  " + "  ".join(f"{(med[t][n] / base if base else float('nan')):14.2f}"
+                                    for t in trees[1:])
+        print(row)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
