@@ -8,7 +8,7 @@ TSTAMP := $(VENV)/.installed-test
 BSTAMP := $(VENV)/.installed-bench
 FUZZ_EXAMPLES ?= 20000
 
-.PHONY: help prove check test fuzz bench figures clean
+.PHONY: help prove check test fuzz bench bench-prove figures clean
 
 help:
 	@echo "make prove    regenerate the certificates and REPORT.md, then check them"
@@ -16,6 +16,7 @@ help:
 	@echo "make test     run the test suite (installs the test extras)"
 	@echo "make fuzz     long Hypothesis run (FUZZ_EXAMPLES=$(FUZZ_EXAMPLES))"
 	@echo "make bench    mesher benchmark against Triangle"
+	@echo "make bench-prove  median time of each phase of make prove over 3 runs"
 	@echo "make figures  regenerate the figures in docs/figures"
 	@echo "make clean    remove the virtual environment and caches"
 
@@ -32,14 +33,12 @@ $(BSTAMP): $(STAMP)
 	$(PIP) install -c constraints.txt -e ".[bench]"
 	@touch $@
 
-# The checker runs as two processes (one per balance mode) on the two cores.
-CHECK = $(PY) certificates/check.py certificates/corner-*.json & pid=$$!; \
-	$(PY) certificates/check.py certificates/edge-*.json; rc=$$?; \
-	wait $$pid && exit $$rc
+# The checker runs on the two cores, one process per certificate, largest first.
+CHECK = ls -S certificates/*-alpha-*.json | xargs -P 2 -n 1 $(PY) certificates/check.py
 
+# `prove --check` runs the same checker on each certificate as soon as it is written.
 prove: $(STAMP)
-	$(PY) -m prover prove
-	@$(CHECK)
+	$(PY) -m prover prove --check
 
 check: $(STAMP)
 	@$(CHECK)
@@ -52,6 +51,9 @@ fuzz: $(TSTAMP)
 
 bench: $(BSTAMP)
 	$(PY) scripts/bench.py
+
+bench-prove: $(STAMP)
+	$(PY) scripts/bench_prove.py --repeats 3
 
 figures: $(STAMP)
 	$(PY) -m mesher figures docs/figures

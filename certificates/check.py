@@ -614,10 +614,26 @@ def rotations(key: tuple) -> tuple:
     return key, key[1:] + key[:1], key[2:] + key[:2]
 
 
-def index_cases(cert: Certificate, grid: Grid) -> dict:
-    """Check each case's order, id and segments (claims 1, 6); map each rotation of each
-    case's key to the case's position.  A key is the tuple of integer descriptors
-    ``(kind, x, y[, dx, dy])``, which order exactly as the rationals do."""
+class CaseIndex:
+    """Case positions by key, for :func:`configuration_cases`.  Vertex descriptors are
+    numbered, so that a key is looked up as a triple of small integers (each rotation
+    of each case's key is stored); ``expanded`` remembers the cases of each tuple of
+    vertex options already expanded, which many configurations share."""
+
+    def __init__(self, keys: dict):
+        self.number: dict = {}
+        self.position: dict = {}
+        self.expanded: dict = {}
+        for key, n in keys.items():
+            ids = tuple(self.number.setdefault(d, len(self.number)) for d in key)
+            for r in rotations(ids):
+                self.position[r] = n
+
+
+def index_cases(cert: Certificate, grid: Grid) -> CaseIndex:
+    """Check each case's order, id and segments (claims 1, 6); index the cases by key.
+    A key is the tuple of integer descriptors ``(kind, x, y[, dx, dy])``, which order
+    exactly as the rationals do."""
     index: dict = {}
     for n, k in enumerate(cert.cases):
         where = f"case {k.id}"
@@ -634,7 +650,7 @@ def index_cases(cert: Certificate, grid: Grid) -> dict:
             if v.segment != expected_segment(v, cert.alpha):
                 raise ClaimFailed(f"{where} vertex {m} ({v.kind}): segment is not the one "
                                   f"alpha and the vertex give")
-    return {r: n for key, n in index.items() for r in rotations(key)}
+    return CaseIndex(index)
 
 
 def check_geometry(c: Config, grid: Grid) -> None:
@@ -654,30 +670,50 @@ def check_geometry(c: Config, grid: Grid) -> None:
                               f"distinct, non-zero and including the triangle's own edges")
 
 
-def configuration_cases(c: Config, table: dict, index: dict, grid: Grid) -> set:
+def configuration_cases(c: Config, table: dict, index: CaseIndex, grid: Grid) -> set:
     """Positions of the cases ``c`` produces over all sign patterns (claim 1)."""
     Ts = [grid(p) for p in c.triangle]
     Es = [[grid(e) for e in es] for es in c.edges]
+
+    def options(signs, ref) -> list:
+        """The descriptors one vertex reference of the stencil can be."""
+        if ref[0] == "c":
+            return [("cut", *Ts[ref[1]], *Ts[ref[2]])]
+        if signs[ref[1]] != 0:
+            return [("fixed", *Ts[ref[1]])]
+        return [("warp", *Ts[ref[1]], *e) for e in Es[ref[1]]]
+
+    number, position, expanded = index.number, index.position, index.expanded
+    numbered: dict = {}          # (sign != 0, ref) -> descriptor numbers
     found = set()
     for signs, triangles in table.items():
         for refs in triangles:
-            options = []
+            ids = []
             for ref in refs:
-                if ref[0] == "c":
-                    options.append([("cut", *Ts[ref[1]], *Ts[ref[2]])])
-                elif signs[ref[1]] != 0:
-                    options.append([("fixed", *Ts[ref[1]])])
-                else:
-                    options.append([("warp", *Ts[ref[1]], *e) for e in Es[ref[1]]])
-            for combo in itertools.product(*options):
-                n = index.get(combo)
-                if n is None:
-                    strs = grid.strings(min(rotations(combo)))
-                    raise CaseMissing(f"configuration {c.id}, sign pattern "
-                                      f"{pattern_name(signs)}: triangle {strs} (case "
-                                      f"K{short_hash(strs)}) is not in the certificate")
-                found.add(n)
+                k = (ref[0] == "v" and signs[ref[1]] != 0, ref)
+                if k not in numbered:
+                    numbered[k] = tuple(number.get(d, -1) for d in options(signs, ref))
+                ids.append(numbered[k])
+            ids = tuple(ids)
+            got = expanded.get(ids)
+            if got is None:
+                got = {position.get(combo) for combo in itertools.product(*ids)}
+                if None in got:
+                    missing(c, signs, [options(signs, r) for r in refs], index, grid)
+                expanded[ids] = got
+            found |= got
     return found
+
+
+def missing(c: Config, signs, options, index: CaseIndex, grid: Grid) -> None:
+    """Raise CaseMissing for the first triangle of ``options`` that is not a case."""
+    for combo in itertools.product(*options):
+        ids = tuple(index.number.get(d, -1) for d in combo)
+        if ids not in index.position:
+            strs = grid.strings(min(rotations(combo)))
+            raise CaseMissing(f"configuration {c.id}, sign pattern {pattern_name(signs)}: "
+                              f"triangle {strs} (case K{short_hash(strs)}) is not in the "
+                              f"certificate")
 
 
 def corner_products(a, b, c):

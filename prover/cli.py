@@ -14,8 +14,8 @@ class UsageError(Exception):
 
 def _cmd_prove(args) -> int:
     from .pipeline import prove
-    prove(Path(args.outdir), quiet=args.quiet)
-    return 0
+    run = prove(Path(args.outdir), quiet=args.quiet, check=args.check)
+    return run.check_status
 
 
 def _cmd_covers(args) -> int:
@@ -68,6 +68,9 @@ def build_parser() -> argparse.ArgumentParser:
     pr = sub.add_parser("prove", help="enumerate, bisect alpha, certify, write certificates")
     pr.add_argument("--outdir", default=str(Path(__file__).resolve().parent.parent / "certificates"))
     pr.add_argument("--quiet", action="store_true")
+    pr.add_argument("--check", action="store_true",
+                    help="run certificates/check.py on every certificate as soon as it is "
+                         "written, overlapping the rest of the run")
     pr.set_defaults(func=_cmd_prove)
     cv = sub.add_parser("covers", help="are these local configurations covered?")
     cv.add_argument("file")

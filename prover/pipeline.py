@@ -54,6 +54,7 @@ class Run:
     searches: dict = field(default_factory=dict)     # (mode, keep) -> (alpha, bracket, steps)
     results: dict = field(default_factory=dict)      # (mode, keep, alpha) -> Result
     files: list = field(default_factory=list)
+    check_status: int = 0                            # worst exit status of the checker
 
 
 def prove_mode(mode: str, outdir: Path, quiet: bool) -> Run:
@@ -89,18 +90,68 @@ def prove_mode(mode: str, outdir: Path, quiet: bool) -> Run:
     return run
 
 
-def prove(outdir: Path, quiet: bool = False, out=sys.stdout, jobs: int = 2) -> Run:
-    """Both balance modes (in parallel when ``jobs > 1``), then the report."""
+CHECKER = Path(__file__).resolve().parent.parent / "certificates" / "check.py"
+
+
+class Checks:
+    """The independent checker (``certificates/check.py``, its own process per
+    certificate, at most ``jobs`` at a time), started on each certificate as soon as
+    its balance mode is written, so that it overlaps the rest of the run."""
+
+    def __init__(self, jobs: int, checker: Path = CHECKER):
+        from concurrent.futures import ThreadPoolExecutor
+        self.checker = checker
+        self.pool = ThreadPoolExecutor(max_workers=max(jobs, 1))
+        self.jobs = []
+        self.start = None
+
+    def _run(self, path: Path):
+        import subprocess
+        proc = subprocess.run([sys.executable, str(self.checker), str(path)],
+                              capture_output=True, text=True)
+        return proc.returncode, proc.stdout + proc.stderr
+
+    def submit(self, paths):
+        if self.start is None:
+            self.start = time.perf_counter()
+        for path in sorted(paths, key=lambda p: -p.stat().st_size):   # largest first
+            self.jobs.append((path, self.pool.submit(self._run, path)))
+
+    def wait(self, out) -> int:
+        """Print every checker's output (in file order); the worst exit status."""
+        status = 0
+        for path, job in sorted(self.jobs, key=lambda j: j[0].name):
+            rc, text = job.result()
+            out.write(text)
+            status = max(status, rc)
+        self.pool.shutdown()
+        return status
+
+
+def prove(outdir: Path, quiet: bool = False, out=sys.stdout, jobs: int = 2,
+          check: bool = False) -> Run:
+    """Both balance modes (in parallel when ``jobs > 1``), then the report; with
+    ``check``, the independent checker on every certificate, overlapping the rest
+    (``Run.check_status`` is its worst exit status)."""
     outdir.mkdir(parents=True, exist_ok=True)
     for old in outdir.glob("*-alpha-*.json"):
         old.unlink()
+    checks = Checks(jobs) if check else None
     t0 = time.perf_counter()
     if jobs > 1:
-        from concurrent.futures import ProcessPoolExecutor
+        from concurrent.futures import ProcessPoolExecutor, as_completed
         with ProcessPoolExecutor(max_workers=min(jobs, len(BALANCE_MODES))) as ex:
-            parts = list(ex.map(prove_mode, BALANCE_MODES, [outdir] * 2, [quiet] * 2))
+            futures = [ex.submit(prove_mode, m, outdir, quiet) for m in BALANCE_MODES]
+            for f in as_completed(futures):
+                if checks:
+                    checks.submit(f.result().files)
+            parts = [f.result() for f in futures]
     else:
-        parts = [prove_mode(m, outdir, quiet) for m in BALANCE_MODES]
+        parts = []
+        for m in BALANCE_MODES:
+            parts.append(prove_mode(m, outdir, quiet))
+            if checks:
+                checks.submit(parts[-1].files)
     run = Run()
     for part in parts:
         for name in ("stats", "keys", "searches", "results"):
@@ -112,7 +163,11 @@ def prove(outdir: Path, quiet: bool = False, out=sys.stdout, jobs: int = 2) -> R
     run.phases["modes in parallel, wall"] = t1 - t0
     from .report import write_report
     write_report(run, outdir)
-    run.phases["report and figures"] = time.perf_counter() - t1
+    t2 = time.perf_counter()
+    run.phases["report and figures"] = t2 - t1
+    if checks:
+        run.check_status = checks.wait(out)
+        run.phases["checker after the report"] = time.perf_counter() - t2
     print_summary(run, out)
     return run
 

@@ -1,8 +1,10 @@
 """Benchmark ``make prove``: each phase's median over repeated runs, for one or more trees.
 
-Each run is ``python -m prover prove --quiet`` into a fresh temporary directory (the
-committed certificates are not touched), then the exact checker over what it wrote, as
-``make prove`` runs it (one process per balance mode).  Printed per tree: the median of
+Each run is ``make prove``'s work into a fresh temporary directory (the committed
+certificates are not touched): ``python -m prover prove --quiet --check`` where the
+tree's prover has ``--check``, else ``prove`` and then the exact checker over what it
+wrote, one process per balance mode, as older trees' ``make prove`` did.  Wall times
+depend on the machine's load; the CPU total (every process) much less so.  Printed per tree: the median of
 every phase the prover reports, of the check, of the whole run, and the ratio to the
 first tree.  Give several trees (for example an unpacked ``git archive`` of an older
 commit, run with this same interpreter) to compare them side by side; runs alternate
@@ -15,6 +17,7 @@ from __future__ import annotations
 import argparse
 import os
 import re
+import resource
 import statistics
 import subprocess
 import sys
@@ -40,25 +43,35 @@ def check_wall(tree: Path, outdir: Path) -> float:
     return time.perf_counter() - t0
 
 
+def cpu() -> float:
+    """User + system seconds of every finished child process (and theirs)."""
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
 def one_run(tree: Path) -> dict:
-    """Phase times (seconds) of one prove and check in ``tree``."""
+    """Phase times (seconds) of one prove and check in ``tree``, as its ``make prove``
+    does them: ``prove --check`` (the checker overlapping the run) where the tree's
+    prover has that option, else ``prove`` and then the checker."""
     env = dict(os.environ, PYTHONPATH=str(tree))
+    overlap = "--check" in (tree / "prover" / "cli.py").read_text()
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp)
-        t0 = time.perf_counter()
+        c0, t0 = cpu(), time.perf_counter()
         proc = subprocess.run([sys.executable, "-m", "prover", "prove", "--quiet",
-                               "--outdir", str(out)], cwd=tree, env=env,
-                              capture_output=True, text=True)
+                               "--outdir", str(out), *(["--check"] if overlap else [])],
+                              cwd=tree, env=env, capture_output=True, text=True)
         prove = time.perf_counter() - t0
         if proc.returncode:
-            raise SystemExit(f"prove failed in {tree}:\n{proc.stderr}")
+            raise SystemExit(f"prove failed in {tree}:\n{proc.stdout}\n{proc.stderr}")
         m = PHASES.search(proc.stdout)
         phases = {}
         for name, value in ITEM.findall(m.group(1) if m else ""):
             phases[name] = float(value)
         phases["prove, process wall"] = prove
-        phases["check (2 processes)"] = check_wall(tree, out)
-        phases["total (prove + check)"] = prove + phases["check (2 processes)"]
+        phases["check after prove (2 processes)"] = 0.0 if overlap else check_wall(tree, out)
+        phases["total wall (make prove)"] = prove + phases["check after prove (2 processes)"]
+        phases["total CPU, all processes"] = cpu() - c0
         return phases
 
 
@@ -73,7 +86,7 @@ def main(argv=None) -> int:
         for t in trees:
             runs[t].append(one_run(t))
             print(f"run {r + 1}/{args.repeats} {t.name}: "
-                  f"{runs[t][-1]['total (prove + check)']:.1f} s", file=sys.stderr)
+                  f"{runs[t][-1]['total wall (make prove)']:.1f} s", file=sys.stderr)
     names = []
     for t in trees:
         for run in runs[t]:
