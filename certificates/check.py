@@ -277,15 +277,25 @@ def _accumulate(out: dict, mono, c) -> None:
 
 def _add(p: dict, q: dict, sign: int = 1) -> dict:
     out = dict(p)
-    for m, c in q.items():
-        _accumulate(out, m, sign * c)
+    for m, c in q.items():          # _accumulate(out, m, sign * c), inlined (hot)
+        v = out.get(m, 0) + sign * c
+        if v:
+            out[m] = v
+        else:
+            out.pop(m, None)
     return out
 
 
 def _mul(p: dict, q: dict) -> dict:
     out: dict = {}
-    for (m, a), (n, b) in itertools.product(p.items(), q.items()):
-        _accumulate(out, (m[0] + n[0], m[1] + n[1], m[2] + n[2]), a * b)
+    for m, a in p.items():
+        for n, b in q.items():      # _accumulate(out, m + n, a * b), inlined (hot)
+            mn = (m[0] + n[0], m[1] + n[1], m[2] + n[2])
+            v = out.get(mn, 0) + a * b
+            if v:
+                out[mn] = v
+            else:
+                out.pop(mn, None)
     return out
 
 
@@ -317,6 +327,8 @@ def lemma_polynomials(ends, t: Fraction) -> dict:
 def lemma_violation(poly: dict) -> str | None:
     """Why ``poly`` breaks the endpoint lemma's hypothesis, or None when it holds."""
     for mono, c in sorted(poly.items()):
+        if max(mono) < 2:
+            continue                # affine in every parameter: nothing to check
         name = "*".join(f"s{k}" + (f"^{e}" if e > 1 else "") for k, e in enumerate(mono) if e)
         for k, e in enumerate(mono):
             if e > 2:

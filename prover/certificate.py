@@ -44,6 +44,7 @@ def lattice_str(v: int) -> str:
     return fraction_str(Fraction(v, UNIT))
 
 
+@lru_cache(maxsize=1 << 16)
 def ratio_str(n: int, d: int) -> str:
     """``fraction_str(Fraction(n, d))`` for integers ``d > 0``, without the Fraction."""
     g = gcd(n, d)
@@ -89,7 +90,13 @@ def case_id(key) -> str:
 
 
 def _decimal_pair(lo: Fraction, hi: Fraction, digits: int = 12):
-    return [decimal(round_down(lo, digits), digits), decimal(round_up(hi, digits), digits)]
+    return list(_decimals(lo, hi, digits))
+
+
+@lru_cache(maxsize=1 << 16)
+def _decimals(lo: Fraction, hi: Fraction, digits: int) -> tuple:
+    """Outward-rounded decimal strings, once per enclosure (witnesses share them)."""
+    return decimal(round_down(lo, digits), digits), decimal(round_up(hi, digits), digits)
 
 
 def case_json(key, alpha: Fraction, witness) -> dict:

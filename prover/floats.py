@@ -11,6 +11,11 @@ _CORNERS = np.array(CORNERS)
 def corner_triangles(A, B, alpha: float):
     """(cases, 8, 3, 2) vertex positions at the 8 endpoint combinations."""
     E = A + alpha * B                                   # (n, 3, 2, 2)
+    return gather_corners(E)
+
+
+def gather_corners(E):
+    """(cases, 8, 3, 2) from per-vertex segment ends (cases, 3, 2, 2)."""
     idx = _CORNERS                                      # (8, 3)
     return np.stack([E[:, v, idx[:, v], :] for v in range(3)], axis=2)
 
@@ -22,13 +27,20 @@ def corner_angles(tris):
     e2 = tris[..., 0, :] - tris[..., 2, :]
     cross = e0[..., 0] * e1[..., 1] - e0[..., 1] * e1[..., 0]
     dots = [-(e0 * e2).sum(-1), -(e1 * e0).sum(-1), -(e2 * e1).sum(-1)]
-    ang = np.stack([np.degrees(np.arctan2(np.abs(cross), d)) for d in dots], axis=-1)
+    size = np.abs(cross)
+    ang = np.stack([np.degrees(np.arctan2(size, d)) for d in dots], axis=-1)
     return np.where(cross[..., None] > 0, ang, -ang)
 
 
 def case_minima(A, B, alpha: float):
     """Per case: min angle (degrees), the witness corner index and vertex."""
-    ang = corner_angles(corner_triangles(A, B, alpha))   # (n, 8, 3)
+    return gathered_minima(gather_corners(A), gather_corners(B), alpha)
+
+
+def gathered_minima(Ag, Bg, alpha: float):
+    """:func:`case_minima` from ``A`` and ``B`` already gathered by corner (the same
+    floating-point operations on the same numbers, so the same results)."""
+    ang = corner_angles(Ag + alpha * Bg)                 # (n, 8, 3)
     flat = ang.reshape(len(ang), -1)
     arg = flat.argmin(axis=1)
     return flat[np.arange(len(flat)), arg], arg // 3, arg % 3

@@ -14,7 +14,7 @@ from fractions import Fraction
 
 import numpy as np
 
-from .floats import case_minima
+from .floats import case_minima, gather_corners, gathered_minima
 
 SLOPE_STEP = 1e-7
 
@@ -33,9 +33,10 @@ class AlphaSearch:
     def __init__(self, cases):
         self.cases = cases
         self.A, self.B = cases.affine_endpoints()
+        self.Ag, self.Bg = gather_corners(self.A), gather_corners(self.B)
 
     def minima(self, alpha: float):
-        return case_minima(self.A, self.B, alpha)[0]
+        return gathered_minima(self.Ag, self.Bg, alpha)[0]
 
     def step(self, alpha: float) -> Step:
         m = self.minima(alpha)
