@@ -3,7 +3,7 @@
 Pipeline: :mod:`neighbourhood` (balanced neighbourhoods of a leaf) -> :mod:`fill`
 (templates) -> :mod:`enumeration` (configurations) -> :mod:`stencils` and :mod:`cases`
 (segment cases) -> :mod:`lemma` (endpoint lemma, sympy) -> :mod:`certify` (exact witnesses
-and mpmath interval claims) -> :mod:`search` (alpha bisection) -> :mod:`certificate`
+and angle tests, mpmath interval arctangent for the degrees) -> :mod:`search` (alpha bisection) -> :mod:`certificate`
 (JSON) -> :mod:`report`.
 """
 from .api import BoundInfo, bound_for, parse_alpha

@@ -55,7 +55,7 @@ def _cases(balance: str, keep: bool) -> CaseSet:
 
 @lru_cache(maxsize=64)
 def bound_for(alpha, balance: str = "corner", keep_all_zero: bool = False) -> BoundInfo:
-    """Certify (interval arithmetic, lemma checked) the bound at ``alpha``; the cases are
+    """Certify (exact angle tests, lemma checked) the bound at ``alpha``; the cases are
     read from a committed certificate of the same mode and policy when one exists (cases
     do not depend on alpha), else enumerated."""
     a = parse_alpha(alpha)

@@ -35,7 +35,7 @@ class Configuration:
         return Configuration(*_image(self.triangle, self.edges, sym))
 
     def canonical(self) -> "Configuration":
-        return Configuration(*min(_image(self.triangle, self.edges, s) for s in SYMMETRIES))
+        return Configuration(*_smallest_image(self.triangle, self.edges, SYMMETRIES))
 
     @property
     def kind(self) -> str:
@@ -66,6 +66,20 @@ def _image(triangle, edges, sym):
         tri = [tri[0], tri[2], tri[1]]
         eds = [eds[0], eds[2], eds[1]]
     return tuple(tri), tuple(eds)
+
+
+def _smallest_image(triangle, edges, syms):
+    """``min(_image(triangle, edges, s) for s in syms)``: images compare by triangle
+    first, so the edge stars are mapped only under the symmetries whose triangle image
+    is the smallest."""
+    tris = [_triangle_image(triangle, s) for s in syms]
+    low = min(tris)
+    return min(_image(triangle, edges, s) for s, t in zip(syms, tris) if t == low)
+
+
+def _triangle_image(triangle, sym):
+    tri = [_point_image(sym, p) for p in triangle]
+    return (tri[0], tri[2], tri[1]) if det(sym) < 0 else tuple(tri)
 
 
 def _configurations_of(patch: tuple[Square, ...], mode: str):

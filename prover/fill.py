@@ -14,8 +14,6 @@ Corners and sides are numbered counter-clockwise from the lower-left corner::
 """
 from __future__ import annotations
 
-from functools import lru_cache
-
 from .neighbourhood import Square
 
 SPLIT, D0, D1 = "split", "d0", "d1"
@@ -25,15 +23,20 @@ STATES = (SPLIT, D0, D1)
 def side_status(q: Square, side: int, leaves) -> bool | None:
     """Whether side ``side`` of ``q`` is split, or ``None`` when no known leaf lies
     across it.  ``leaves`` are the other leaves whose positions are known.  Memoised
-    when ``leaves`` is a tuple (the enumeration asks the same question many times)."""
-    if isinstance(leaves, tuple):
-        return _side_status_cached(q, side, leaves)
-    return _side_status(q, side, leaves)
+    for the last tuple of leaves seen (the enumeration asks many questions per patch;
+    a tuple is immutable, so the same object gives the same answers)."""
+    if not isinstance(leaves, tuple):
+        return _side_status(q, side, leaves)
+    if _memo[0] is not leaves:          # a new patch: the tuple itself, not an equal one
+        _memo[:] = [leaves, {}]
+    table = _memo[1]
+    k = (q, side)
+    if k not in table:
+        table[k] = _side_status(q, side, leaves)
+    return table[k]
 
 
-@lru_cache(maxsize=1 << 14)
-def _side_status_cached(q: Square, side: int, leaves: tuple) -> bool | None:
-    return _side_status(q, side, leaves)
+_memo: list = [None, {}]                # [leaves tuple, {(q, side): status}]
 
 
 def _side_status(q: Square, side: int, leaves) -> bool | None:
