@@ -1,0 +1,87 @@
+"""The prover's fast paths against the plain definitions they replace."""
+from __future__ import annotations
+
+import itertools
+import sys
+from fractions import Fraction
+
+import numpy as np
+
+from prover import lemma
+from prover.cases import CaseSet, _all_warp, case_keys, scaled_endpoints
+from prover.certify import (Witness, corner_products, exact_claims, smaller_angle,
+                            worst_per_config)
+from prover.enumeration import Configuration
+from prover.lattice import SYMMETRIES
+from prover.pipeline import PAPER_ALPHA, Checks, case_set, enumeration
+from prover.stencils import PATTERNS
+
+
+def test_canonical_is_the_smallest_image_under_every_symmetry():
+    configs = enumeration("corner")[0]
+    for c in configs[::97]:
+        for s in SYMMETRIES:
+            image = c.transformed(s)
+            assert image.canonical() == min(image.transformed(q) for q in SYMMETRIES) == c
+
+
+def test_case_sets_equal_the_union_of_case_keys():
+    configs = enumeration("corner")[0][::53]
+    drop, keep = CaseSet.build_both(configs)
+    for c, d, k in zip(configs, drop.per_config, keep.per_config):
+        plain = {key for s in PATTERNS for key in case_keys(c, s, True)}
+        assert {keep.keys[n] for n in k} == plain
+        assert {drop.keys[n] for n in d} == {key for key in plain if not _all_warp(key)}
+        assert list(k) == sorted(k) and list(d) == sorted(d)
+    assert keep.keys == sorted(keep.keys) and drop.keys == sorted(drop.keys)
+
+
+def test_exact_claims_decide_the_angle_tests_both_ways():
+    cases = case_set("corner", False)
+    key = cases.keys[0]
+    ends = scaled_endpoints(key, PAPER_ALPHA)
+    cots = [Fraction(d, cross) for corner in itertools.product((0, 1), repeat=3)
+            for cross, dots in [corner_products(ends, corner)] for d in dots]
+    worst = max(cots)              # cot of the smallest angle: t = 1 / cot is tight
+    assert exact_claims(key, PAPER_ALPHA, 1 / worst)
+    assert not exact_claims(key, PAPER_ALPHA, 1 / worst + Fraction(1, 10**12))
+
+
+def test_worst_per_config_is_the_first_smallest_angle():
+    rng = np.random.default_rng(3)
+    wit = [Witness((0, 0, 0), 0, int(c), int(d))
+           for c, d in zip(rng.integers(1, 5, 40), rng.integers(-3, 4, 40))]
+    rows = [np.sort(rng.choice(40, size=int(m), replace=False)) for m in rng.integers(1, 12, 30)]
+    expected = []
+    for idx in rows:
+        best = int(idx[0])
+        for k in map(int, idx[1:]):
+            if smaller_angle(wit[k].cross, wit[k].dot, wit[best].cross, wit[best].dot):
+                best = k
+        expected.append(best)
+    assert worst_per_config(wit, rows) == expected
+
+
+def test_lemma_verdicts_are_per_direction_and_t():
+    t = Fraction(1, 10)
+    assert lemma.check([(1, 0), (0, 2), (0, 0)], t)
+    assert not lemma.check([(1, 0), (0, 2), (0, 0)], Fraction(-1, 10))
+    assert lemma.check([(1, 0), (0, 2), (0, 0)], t)      # the memo answers the same
+
+
+def test_checks_report_the_worst_checker_status(tmp_path, capsys):
+    checker = tmp_path / "fake_check.py"
+    checker.write_text("import sys\nprint('checked', sys.argv[1])\n"
+                       "sys.exit(1 if 'bad' in sys.argv[1] else 0)\n")
+    paths = []
+    for name in ("a-good.json", "b-bad.json"):
+        (tmp_path / name).write_text("{}")
+        paths.append(tmp_path / name)
+    checks = Checks(2, checker)
+    checks.submit(paths)
+    assert checks.wait(sys.stdout) == 1
+    out = capsys.readouterr().out
+    assert out.index("a-good") < out.index("b-bad")
+    checks = Checks(1, checker)
+    checks.submit(paths[:1])
+    assert checks.wait(sys.stdout) == 0
