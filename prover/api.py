@@ -241,7 +241,7 @@ def _store(info: BoundInfo) -> None:
 
 
 def certify_bound(a: Fraction, balance: str, keep: bool) -> BoundInfo:
-    """Certify now (no certificate, no cache): interval arithmetic, lemma checked."""
+    """Certify now (no certificate, no cache): exact angle tests, lemma checked."""
     from .certificate import case_id
     from .certify import certify
 

@@ -9,6 +9,8 @@ import hashlib
 import json
 import platform
 from fractions import Fraction
+from functools import lru_cache
+from math import gcd
 
 import mpmath
 
@@ -36,8 +38,17 @@ def sha256_hex(obj) -> str:
     return hashlib.sha256(canonical_json(obj).encode("utf-8")).hexdigest()
 
 
+@lru_cache(maxsize=None)
 def lattice_str(v: int) -> str:
     return fraction_str(Fraction(v, UNIT))
+
+
+@lru_cache(maxsize=1 << 16)
+def ratio_str(n: int, d: int) -> str:
+    """``fraction_str(Fraction(n, d))`` for integers ``d > 0``, without the Fraction."""
+    g = gcd(n, d)
+    n, d = n // g, d // g
+    return f"{n}" if d == 1 else f"{n}/{d}"
 
 
 def point_json(p):
@@ -60,16 +71,31 @@ def config_json(config):
             "edges": [[point_json(e) for e in es] for es in config.edges]}
 
 
+@lru_cache(maxsize=None)
+def _config_json_shared(config):
+    """:func:`config_json`, computed once per configuration for every certificate that
+    lists it (read-only: only serialised)."""
+    return config_json(config)
+
+
+@lru_cache(maxsize=None)
 def config_id(config) -> str:
-    return "C" + sha256_hex(config_json(config))[:12]
+    return "C" + sha256_hex(_config_json_shared(config))[:12]
 
 
+@lru_cache(maxsize=None)
 def case_id(key) -> str:
     return "K" + sha256_hex(key_json(key))[:12]
 
 
 def _decimal_pair(lo: Fraction, hi: Fraction, digits: int = 12):
-    return [decimal(round_down(lo, digits), digits), decimal(round_up(hi, digits), digits)]
+    return list(_decimals(lo, hi, digits))
+
+
+@lru_cache(maxsize=1 << 16)
+def _decimals(lo: Fraction, hi: Fraction, digits: int) -> tuple:
+    """Outward-rounded decimal strings, once per enclosure (witnesses share them)."""
+    return decimal(round_down(lo, digits), digits), decimal(round_up(hi, digits), digits)
 
 
 def case_json(key, alpha: Fraction, witness) -> dict:
@@ -82,8 +108,7 @@ def case_json(key, alpha: Fraction, witness) -> dict:
             v["edge"] = point_json(d[2])
         elif d[0] == "cut":
             v["to"] = point_json(d[2])
-        v["segment"] = [[fraction_str(Fraction(x, den)), fraction_str(Fraction(y, den))]
-                        for (x, y) in seg]
+        v["segment"] = [[ratio_str(x, den), ratio_str(y, den)] for (x, y) in seg]
         verts.append(v)
     return {"id": case_id(key), "vertices": verts,
             "witness": {"corner": list(witness.corner), "vertex": witness.vertex,
@@ -107,7 +132,7 @@ def build(result, configs, cases: CaseSet, stats: dict) -> dict:
     cfg_rows = []
     limiting = set(result.limiting)
     for c, idx, worst in zip(configs, cases.per_config, result.worst_per_config):
-        row = {"id": config_id(c), "kind": c.kind, **config_json(c),
+        row = {"id": config_id(c), "kind": c.kind, **_config_json_shared(c),
                "cases": int(len(idx)), "worst_case": case_id(cases.keys[worst])}
         cfg_rows.append((row, worst in limiting))
     obj = {

@@ -22,7 +22,24 @@ STATES = (SPLIT, D0, D1)
 
 def side_status(q: Square, side: int, leaves) -> bool | None:
     """Whether side ``side`` of ``q`` is split, or ``None`` when no known leaf lies
-    across it.  ``leaves`` are the other leaves whose positions are known."""
+    across it.  ``leaves`` are the other leaves whose positions are known.  Memoised
+    for the last tuple of leaves seen (the enumeration asks many questions per patch;
+    a tuple is immutable, so the same object gives the same answers)."""
+    if not isinstance(leaves, tuple):
+        return _side_status(q, side, leaves)
+    if _memo[0] is not leaves:          # a new patch: the tuple itself, not an equal one
+        _memo[:] = [leaves, {}]
+    table = _memo[1]
+    k = (q, side)
+    if k not in table:
+        table[k] = _side_status(q, side, leaves)
+    return table[k]
+
+
+_memo: list = [None, {}]                # [leaves tuple, {(q, side): status}]
+
+
+def _side_status(q: Square, side: int, leaves) -> bool | None:
     c = q.corners()
     (ax, ay), (bx, by) = c[side], c[(side + 1) % 4]
     verdict = None
