@@ -53,6 +53,20 @@ What is checked, and why it suffices
 6. configuration and case ids match their content hashes, the counts match, and finally
    the SHA-256 of the canonical JSON matches.
 
+7. *Largest angle* (key ``upper``, when present; :func:`check_upper`).  Every angle of
+   every case is <= ``upper.degrees`` = Phi, 90 < Phi < 180.  With ``cross > 0`` on the
+   box (2, 3), the angle at ``A`` is <= Phi iff ``cot = dot / cross >= cot(Phi)``; it
+   suffices that ``den(c) * dot - num(c) * cross >= 0`` for the stated rational
+   ``c >= cot(Phi)`` (shown as ``atan(-c) <= (Phi - 90) pi / 180`` by the series of 4).
+   The endpoint lemma does not apply (the test is convex in ``s_a``), but the test is
+   linear in ``B`` and in ``C``, so for fixed ``s_a`` its minimum over the other two
+   parameters is at one of 4 corners; there it is a quadratic in ``s_a`` with leading
+   coefficient ``den(c) |dA|^2 >= 0``, whose minimum on ``[0, 1]`` is decided exactly
+   (:func:`upper_test_fails`).  Also: the witness's smallest cotangent ``w`` (an exact
+   ``p + q sqrt(r)``) is attained where stated, ``limiting_cases`` are exactly the cases
+   whose smallest cotangent is ``w`` (compared exactly), and ``max_angle_degrees``
+   encloses the angle with cotangent ``w``.
+
 Not checked here: that the list of configurations is complete (that is the enumeration
 argument over balanced neighbourhoods, which this file takes as given), and that the
 mesher places its vertices on the stated segments (that is the model the statement
@@ -67,6 +81,7 @@ import argparse
 import hashlib
 import itertools
 import json
+import math
 import re
 import sys
 from dataclasses import dataclass
@@ -76,6 +91,7 @@ from functools import lru_cache
 FORMAT = "gradedmesh-certificate/1"
 PATTERNS = tuple(itertools.product((-1, 0, 1), repeat=3))
 CORNERS = tuple(itertools.product((0, 1), repeat=3))
+ENDS2 = tuple(itertools.product((0, 1), repeat=2))
 
 
 # --------------------------------------------------------------------------- errors
@@ -778,6 +794,226 @@ def check_counts_and_hash(cert: Certificate) -> str:
     return sha
 
 
+# ------------------------------------------------------------------ largest angle
+
+def cotangent_covers(c: Fraction, degrees: Fraction, digits: int = 40) -> bool:
+    """True when ``c >= cot(degrees)`` is shown, for ``90 < degrees < 180``: there
+    ``cot(degrees) = -tan(degrees - 90)``, so for ``c < 0`` it suffices that
+    ``atan(-c) <= (degrees - 90) * pi / 180``, with an upper bound of atan and a lower
+    one of pi."""
+    if not 90 < degrees < 180:
+        return False
+    if c >= 0:
+        return True
+    return atan_bounds(-c, digits)[1] <= (degrees - 90) * pi_bounds(digits)[0] / 180
+
+
+def _dot_cross(A, B, C) -> tuple[int, int]:
+    """``(B - A) . (C - A)`` and ``(B - A) x (C - A)`` of integer points."""
+    u = (B[0] - A[0], B[1] - A[1])
+    v = (C[0] - A[0], C[1] - A[1])
+    return u[0] * v[0] + u[1] * v[1], u[0] * v[1] - u[1] * v[0]
+
+
+def segment_quadratic(A0, A1, B, C):
+    """For ``A = A0 + s (A1 - A0)``: ``dot = n0 + n1 s + n2 s^2`` and
+    ``cross = d0 + d1 s`` of the angle at ``A`` (integers)."""
+    n0, d0 = _dot_cross(A0, B, C)
+    m, e = _dot_cross(A1, B, C)
+    n2 = (A1[0] - A0[0]) ** 2 + (A1[1] - A0[1]) ** 2
+    return n0, m - n0 - n2, n2, d0, e - d0
+
+
+def quadratic_nonnegative(a: int, b: int, c: int) -> bool:
+    """Exact: ``a s^2 + b s + c >= 0`` for every ``s`` in ``[0, 1]``, given ``a >= 0``
+    (the minimum is at an end, or at ``-b / 2a`` when that lies inside)."""
+    if c < 0 or a + b + c < 0:
+        return False
+    return not (a > 0 and 0 < -b < 2 * a and b * b > 4 * a * c)
+
+
+def upper_test_fails(ends, c: Fraction):
+    """The first ``(vertex, ends of the others)`` at which ``den(c) dot - num(c) cross``
+    is negative somewhere on the box, or None.  At vertex ``A`` the test is linear in
+    ``B`` and in ``C`` (so, for ``A`` fixed, bilinear in their parameters, least at one
+    of the 4 corners) and, with ``B``, ``C`` fixed, a quadratic in ``A``'s parameter
+    with leading coefficient ``den(c) |A1 - A0|^2 >= 0``."""
+    p, q = c.numerator, c.denominator
+    for a in range(3):
+        b, d = (a + 1) % 3, (a + 2) % 3
+        for eb, ed in ENDS2:
+            n0, n1, n2, d0, d1 = segment_quadratic(*ends[a], ends[b][eb], ends[d][ed])
+            if not quadratic_nonnegative(q * n2, q * n1 - p * d1, q * n0 - p * d0):
+                return a, (eb, ed)
+    return None
+
+
+# A quadratic surd p + q sqrt(r): (p, q, r), p and q Fractions, r an integer >= 0 that is
+# not a perfect square unless q == 0.  Exact signs by squaring.
+
+def surd(p, q=0, r: int = 0) -> tuple:
+    root = math.isqrt(r)
+    if q == 0 or root * root == r:
+        return Fraction(p) + Fraction(q) * root, Fraction(0), 0
+    return Fraction(p), Fraction(q), r
+
+
+def _sgn(x) -> int:
+    return (x > 0) - (x < 0)
+
+
+def surd_sign(x: tuple) -> int:
+    p, q, r = x
+    if q == 0 or r == 0:
+        return _sgn(p)
+    if _sgn(p) in (0, _sgn(q)):
+        return _sgn(q)
+    return _sgn(p) * _sgn(p * p - q * q * r)      # |p| against |q| sqrt(r)
+
+
+def surd_compare(x: tuple, y: tuple) -> int:
+    """Sign of ``x - y``."""
+    if x[1] == 0 or y[1] == 0 or x[2] == y[2]:
+        return surd_sign((x[0] - y[0], x[1] - y[1], x[2] or y[2]))
+    u = (x[0] - y[0], x[1], x[2])               # x - y = u - v, v = y.q sqrt(y.r)
+    su, sv = surd_sign(u), _sgn(y[1])
+    if su != sv:
+        return _sgn(su - sv)
+    w = surd_sign((u[0] * u[0] + u[1] * u[1] * u[2] - y[1] * y[1] * y[2], 2 * u[0] * u[1], u[2]))
+    return w * su                               # same sign: compare u^2 with v^2
+
+
+def surd_bounds(x: tuple, digits: int = 40) -> tuple[Fraction, Fraction]:
+    p, q, r = x
+    if q == 0:
+        return p, p
+    s = 10 ** digits
+    root = math.isqrt(r * s * s)
+    a, b = p + q * Fraction(root, s), p + q * Fraction(root + 1, s)
+    return min(a, b), max(a, b)
+
+
+def segment_minima(A0, A1, B, C) -> list:
+    """Every ``(cot, s)`` (surds) at which ``cot = dot / cross`` of the angle at
+    ``A = A0 + s (A1 - A0)`` could be least on ``[0, 1]``: the ends and the roots in
+    ``(0, 1)`` of the derivative's numerator ``n2 d1 s^2 + 2 n2 d0 s + n1 d0 - n0 d1``
+    (``cross > 0`` on the segment is checked by the corners)."""
+    n0, n1, n2, d0, d1 = segment_quadratic(A0, A1, B, C)
+    out = [(surd(Fraction(n0, d0)), surd(0)), (surd(Fraction(n0 + n1 + n2, d0 + d1)), surd(1))]
+    if n2 == 0:
+        return out
+    if d1 == 0:
+        s = Fraction(-n1, 2 * n2)
+        if 0 < s < 1:
+            out.append((surd((n0 + s * n1 + s * s * n2) / d0), surd(s)))
+        return out
+    r = (n2 * d0) ** 2 - n2 * d1 * (n1 * d0 - n0 * d1)
+    if r < 0:
+        return out
+    for sign in (1, -1):
+        s = surd(Fraction(-n2 * d0, n2 * d1), Fraction(sign, n2 * d1), r)
+        if surd_sign(s) > 0 and surd_compare(s, surd(1)) < 0:
+            # at a critical point dot / cross = dot' / cross' = (n1 + 2 n2 s) / d1
+            out.append((surd(Fraction(n1, d1) + 2 * n2 * s[0] / d1, 2 * n2 * s[1] / d1, s[2]), s))
+    return out
+
+
+def least(pairs: list) -> tuple:
+    best = pairs[0]
+    for x in pairs[1:]:
+        if surd_compare(x[0], best[0]) < 0:
+            best = x
+    return best
+
+
+def case_least_cot(ends) -> tuple:
+    """The smallest cotangent of any angle of the case over its whole box (a surd)."""
+    return least([least(segment_minima(*ends[a], ends[(a + 1) % 3][eb], ends[(a + 2) % 3][ed]))
+                  for a in range(3) for eb, ed in ENDS2])[0]
+
+
+@dataclass(frozen=True)
+class Upper:
+    degrees: Fraction
+    cotangent: Fraction
+    max_angle: tuple
+    limiting_cases: list
+    case: str
+    vertex: int
+    corner: tuple
+    parameter: tuple
+
+
+def parse_upper(obj) -> Upper:
+    where = "upper"
+    lo_hi = sized(field(obj, "max_angle_degrees", list, where), 2, "upper.max_angle_degrees")
+    w = field(obj, "witness", dict, where)
+    corner = sized(field(w, "corner", list, "upper.witness"), 3, "upper.witness.corner")
+    vertex = field(w, "vertex", int, "upper.witness")
+    if any(c not in (0, 1) or isinstance(c, bool) for c in corner) or vertex not in (0, 1, 2):
+        raise FormatError("upper.witness: corner/vertex out of range")
+    return Upper(rational(field(obj, "degrees", str, where), "upper.degrees"),
+                 rational(field(obj, "cotangent", str, where), "upper.cotangent"),
+                 tuple(decimal(s, "upper.max_angle_degrees") for s in lo_hi),
+                 strings(field(obj, "limiting_cases", list, where), "upper.limiting_cases"),
+                 field(w, "case", str, "upper.witness"), vertex, tuple(corner),
+                 tuple(decimal(s, "upper.witness.parameter")
+                       for s in sized(field(w, "parameter", list, "upper.witness"), 2,
+                                      "upper.witness.parameter")))
+
+
+def check_upper(cert: Certificate, grid: Grid) -> Upper:
+    """Claim 7, the largest angle: every angle of every case is <= ``degrees`` (the test
+    ``den(c) dot - num(c) cross >= 0`` on every box, exact, and ``c >= cot(degrees)`` by
+    the series); the witness attains the smallest cotangent ``w`` of all cases, exactly;
+    ``limiting_cases`` are exactly the cases attaining ``w``; ``max_angle_degrees``
+    encloses the angle with cotangent ``w``.  (With ``cross > 0`` on the box, from the
+    claims above, ``dot - c cross >= 0`` means ``cot >= c >= cot(degrees)``.)"""
+    up = parse_upper(field(cert.raw, "upper", dict, "certificate"))
+    if not cotangent_covers(up.cotangent, up.degrees):
+        raise ClaimFailed(f"upper: cotangent {fmt(up.cotangent)} is not shown to be >= "
+                          f"cot({show(up.degrees)} deg) (or the bound is not in (90, 180))")
+    ends_of = {k.id: [(grid(v.segment[0]), grid(v.segment[1])) for v in k.vertices]
+               for k in cert.cases}
+    if up.case not in ends_of:
+        raise ClaimFailed(f"upper: witness case {up.case} is not in the certificate")
+    ends, a = ends_of[up.case], up.vertex
+    b, d = (a + 1) % 3, (a + 2) % 3
+    pairs = segment_minima(*ends[a], ends[b][up.corner[b]], ends[d][up.corner[d]])
+    w = least(pairs)[0]
+    if not any(surd_compare(c, w) == 0 and up.parameter[0] <= surd_bounds(s)[0]
+               and surd_bounds(s)[1] <= up.parameter[1]
+               and up.corner[a] == (surd_compare(s, surd(Fraction(1, 2))) > 0)
+               for c, s in pairs):
+        raise ClaimFailed("upper: the witness parameter does not enclose where its angle "
+                          "is largest (or corner[vertex] is not the nearer end)")
+    w_lo, w_hi = surd_bounds(w)
+    above = w_hi + Fraction(1, 10 ** 40)                 # > w
+    stated = set(up.limiting_cases)
+    if len(stated) != len(up.limiting_cases):
+        raise ClaimFailed("upper: limiting_cases lists a case twice")
+    for cid, ends in ends_of.items():
+        # with cross > 0 the test is monotone in c: passing at ``above >= c`` implies
+        # passing at c (and shows every cot of the case >= above > w)
+        clear = cid not in stated and not upper_test_fails(ends, above)
+        bad = None if clear and up.cotangent <= above else upper_test_fails(ends, up.cotangent)
+        if bad:
+            raise ClaimFailed(f"upper: case {cid}, vertex {bad[0]}, other ends {list(bad[1])}: "
+                              f"an angle exceeds {show(up.degrees)} deg")
+        if clear:
+            continue
+        order = surd_compare(case_least_cot(ends), w)
+        if order < 0:
+            raise ClaimFailed(f"upper: case {cid} has a larger angle than the witness")
+        if (order == 0) != (cid in stated):
+            raise ClaimFailed(f"upper: limiting_cases are not exactly those attaining the "
+                              f"largest angle (case {cid})")
+    if not any(up.max_angle[0] <= angle_enclosure(above, n)[0]
+               and angle_enclosure(w_lo, n)[1] <= up.max_angle[1] for n in (20, 60)):
+        raise ClaimFailed("upper: max_angle_degrees does not enclose the largest angle")
+    return up
+
+
 @dataclass(frozen=True)
 class Summary:
     sha256: str
@@ -785,6 +1021,7 @@ class Summary:
     cases: int
     degrees: Fraction
     min_angle: tuple
+    upper: Upper | None = None
 
 
 def check_certificate(obj) -> Summary:
@@ -822,8 +1059,10 @@ def check_certificate(obj) -> Summary:
     if not tangent_covers(cert.t, cert.theta):
         raise ClaimFailed(f"threshold: tangent {fmt(cert.t)} is not shown to be >= "
                           f"tan({show(cert.theta)} deg)")
+    up = check_upper(cert, grid) if "upper" in cert.raw else None
     sha = check_counts_and_hash(cert)
-    return Summary(sha, len(cert.configurations), len(cert.cases), cert.theta, cert.min_angle)
+    return Summary(sha, len(cert.configurations), len(cert.cases), cert.theta, cert.min_angle,
+                   up)
 
 
 def check_file(path: str) -> Summary:
@@ -833,7 +1072,10 @@ def check_file(path: str) -> Summary:
 def report(path: str, s: Summary) -> str:
     return (f"VERIFIED {path} sha256 {s.sha256}: {s.configurations} configurations, "
             f"{s.cases} cases, min angle >= {show(s.degrees)} deg "
-            f"(smallest angle in [{show(s.min_angle[0])}, {show(s.min_angle[1])}])")
+            f"(smallest angle in [{show(s.min_angle[0])}, {show(s.min_angle[1])}])"
+            + (f", max angle <= {show(s.upper.degrees)} deg (largest angle in "
+               f"[{show(s.upper.max_angle[0])}, {show(s.upper.max_angle[1])}])"
+               if s.upper else ", no largest-angle bound stated"))
 
 
 def main(argv=None) -> int:

@@ -4,7 +4,7 @@ Pipeline: :mod:`neighbourhood` (balanced neighbourhoods of a leaf) -> :mod:`fill
 (templates) -> :mod:`enumeration` (configurations) -> :mod:`stencils` and :mod:`cases`
 (segment cases) -> :mod:`lemma` (endpoint lemma, sympy) -> :mod:`certify` (exact witnesses
 and mpmath interval claims) -> :mod:`search` (alpha bisection) -> :mod:`certificate`
-(JSON) -> :mod:`report`.
+(JSON) -> :mod:`report`; :mod:`upper` certifies the largest angle.
 """
 from .api import BoundInfo, bound_for, parse_alpha
 from .cases import CaseSet
@@ -14,10 +14,11 @@ from .enumeration import Configuration, enumerate_configurations
 from .neighbourhood import BALANCE_MODES, neighbourhoods
 from .search import AlphaSearch
 from .stencils import quad_split, stencil
+from .upper import UpperBoundError, UpperResult, certify_upper
 
 __all__ = [
     "AlphaSearch", "BALANCE_MODES", "BoundInfo", "CaseSet", "CertificationError",
     "Configuration", "Coverage", "CoversInputError", "Result", "bound_for", "certify",
     "enumerate_configurations", "neighbourhoods", "parse_alpha", "parse_configuration",
-    "quad_split", "stencil",
+    "quad_split", "stencil", "UpperBoundError", "UpperResult", "certify_upper",
 ]

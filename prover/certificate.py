@@ -96,8 +96,9 @@ def tools() -> dict:
             "sympy": sympy.__version__, "prover": VERSION}
 
 
-def build(result, configs, cases: CaseSet, stats: dict) -> dict:
-    """The certificate object for a certified :class:`prover.certify.Result`."""
+def build(result, configs, cases: CaseSet, stats: dict, upper=None) -> dict:
+    """The certificate object for a certified :class:`prover.certify.Result`; with an
+    :class:`prover.upper.UpperResult` also the largest-angle bound (key ``upper``)."""
     if not result.certified:
         raise ValueError("no positive bound at this alpha: nothing to certify")
     alpha = result.alpha
@@ -133,6 +134,12 @@ def build(result, configs, cases: CaseSet, stats: dict) -> dict:
         "configurations": [r for r, _ in cfg_rows],
         "cases": [case_json(k, alpha, w) for k, w in zip(cases.keys, result.witnesses)],
     }
+    if upper is not None:
+        from .upper import to_json
+        rows = list(obj.items())
+        at = [k for k, _ in rows].index("bound") + 1
+        obj = dict(rows[:at] + [("upper", to_json(upper, [case_id(k) for k in cases.keys]))]
+                   + rows[at:])
     obj["sha256"] = sha256_hex(obj)
     return obj
 

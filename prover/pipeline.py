@@ -15,6 +15,7 @@ from .enumeration import enumerate_configurations
 from .neighbourhood import BALANCE_MODES
 from .progress import Progress
 from .search import AlphaSearch
+from .upper import certify_upper
 
 PAPER_ALPHA = Fraction(309017, 10**6)
 POLICIES = (False, True)          # keep_all_zero
@@ -53,6 +54,7 @@ class Run:
     keys: dict = field(default_factory=dict)         # (mode, keep) -> case keys
     searches: dict = field(default_factory=dict)     # (mode, keep) -> (alpha, bracket, steps)
     results: dict = field(default_factory=dict)      # (mode, keep, alpha) -> Result
+    uppers: dict = field(default_factory=dict)       # (mode, keep, alpha) -> UpperResult
     files: list = field(default_factory=list)
 
 
@@ -81,7 +83,8 @@ def prove_mode(mode: str, outdir: Path, quiet: bool) -> Run:
             res = certify(sets[keep], alpha, mode, keep, quiet=quiet)
             run.results[(mode, keep, alpha)] = res
             if res.certified:
-                obj = certificate.build(res, configs, sets[keep], stats)
+                up = run.uppers[(mode, keep, alpha)] = certify_upper(sets[keep], alpha)
+                obj = certificate.build(res, configs, sets[keep], stats, upper=up)
                 path = outdir / certificate_name(mode, keep, alpha)
                 path.write_text(certificate.dumps(obj))
                 run.files.append(path)
@@ -103,7 +106,7 @@ def prove(outdir: Path, quiet: bool = False, out=sys.stdout, jobs: int = 2) -> R
         parts = [prove_mode(m, outdir, quiet) for m in BALANCE_MODES]
     run = Run()
     for part in parts:
-        for name in ("stats", "keys", "searches", "results"):
+        for name in ("stats", "keys", "searches", "results", "uppers"):
             getattr(run, name).update(getattr(part, name))
         run.files += part.files
         for k, v in part.phases.items():
