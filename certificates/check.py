@@ -81,7 +81,6 @@ import argparse
 import hashlib
 import itertools
 import json
-import math
 import re
 import sys
 from dataclasses import dataclass
@@ -852,10 +851,25 @@ def upper_test_fails(ends, c: Fraction):
 # not a perfect square unless q == 0.  Exact signs by squaring.
 
 def surd(p, q=0, r: int = 0) -> tuple:
-    root = math.isqrt(r)
+    root = _isqrt(r)
     if q == 0 or root * root == r:
         return Fraction(p) + Fraction(q) * root, Fraction(0), 0
     return Fraction(p), Fraction(q), r
+
+
+def _isqrt(n: int) -> int:
+    """``floor(sqrt(n))`` for an integer ``n >= 0``, by Newton's method on integers
+    (no floating point)."""
+    if n < 0:
+        raise ValueError("square root of a negative number")
+    if n == 0:
+        return 0
+    x = 1 << ((n.bit_length() + 1) // 2)          # x >= sqrt(n)
+    while True:
+        y = (x + n // x) // 2
+        if y >= x:
+            return x
+        x = y
 
 
 def _sgn(x) -> int:
@@ -888,7 +902,7 @@ def surd_bounds(x: tuple, digits: int = 40) -> tuple[Fraction, Fraction]:
     if q == 0:
         return p, p
     s = 10 ** digits
-    root = math.isqrt(r * s * s)
+    root = _isqrt(r * s * s)
     a, b = p + q * Fraction(root, s), p + q * Fraction(root + 1, s)
     return min(a, b), max(a, b)
 

@@ -226,6 +226,7 @@ class Certified:
     balance: str
     keep: bool
     degrees: Fraction
+    upper: Optional[Fraction] = None      # certified largest angle, when stated
 
     def __repr__(self):
         return f"Certified({self.name})"
@@ -233,13 +234,15 @@ class Certified:
 
 @lru_cache(maxsize=None)
 def certificates() -> tuple:
-    """Every ``certificates/*.json``, read by its ``model`` and ``bound`` keys only (once)."""
+    """Every ``certificates/*.json``, read by its ``model``, ``bound`` and ``upper`` keys
+    only (once)."""
     out = []
     for path in sorted(CERT_DIR.glob("*.json")):
         obj = json.loads(path.read_text())
         model, bound = obj["model"], obj["bound"]
         out.append(Certified(path.name, Fraction(model["alpha"]), model["balance"],
-                             model["all_zero"] == "keep", Fraction(bound["degrees"])))
+                             model["all_zero"] == "keep", Fraction(bound["degrees"]),
+                             Fraction(obj["upper"]["degrees"]) if "upper" in obj else None))
     return tuple(out)
 
 
@@ -263,6 +266,27 @@ def bound_degrees(alpha: float, balance: str, keep: bool) -> Optional[float]:
 
             _BOUNDS[key] = bound_for(float(alpha), balance=balance, keep_all_zero=bool(keep)).degrees
     return _BOUNDS[key]
+
+
+def upper_degrees(alpha: float, balance: str, keep: bool) -> Optional[float]:
+    """The certified largest angle of a committed certificate for these settings, or
+    ``None`` (no certificate at this alpha, or it states none)."""
+    for c in certificates():
+        if (float(c.alpha), c.balance, c.keep) == (float(alpha), balance, bool(keep)):
+            return None if c.upper is None else float(c.upper)
+    return None
+
+
+def assert_angles_at_most(m, bound: float) -> float:
+    """Every angle of ``m`` is <= ``bound`` degrees (within ``ANGLE_TOL_DEG``); returns the
+    largest angle.  The message names the worst triangle's vertices."""
+    ang = m.angles()
+    k = int(np.argmax(ang.max(axis=1)))
+    largest = float(ang[k].max())
+    assert largest <= bound + ANGLE_TOL_DEG, (
+        f"angle {largest!r} deg > certified largest angle {bound!r} deg (tolerance "
+        f"{ANGLE_TOL_DEG} deg) in triangle {m.points[m.triangles[k]].tolist()}")
+    return largest
 
 
 class CoverageIndex:

@@ -26,6 +26,7 @@ from strategies import (
     Domain,
     MeshCase,
     assert_angles_at_least,
+    assert_angles_at_most,
     assert_conforming,
     balances,
     bound_degrees,
@@ -35,6 +36,7 @@ from strategies import (
     halfplane,
     mesh_cases,
     threshold_cases,
+    upper_degrees,
     vertex_value_cases,
 )
 
@@ -58,6 +60,9 @@ def _check(case, bound_record, aim=False):
     else:
         assert_conforming(m)
         smallest = assert_angles_at_least(m, bound)
+    upper = upper_degrees(case.alpha, case.balance, case.keep)
+    if upper is not None:                  # and no angle above the certified largest
+        assert_angles_at_most(m, upper)
     setting = _setting(case.alpha, case.balance, case.keep)
     bound_record.add(setting, smallest, bound, f"{case.dom.label[:160]}, h={case.h}")
     if aim:

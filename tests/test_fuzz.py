@@ -29,12 +29,14 @@ from strategies import (
     Domain,
     MeshCase,
     assert_angles_at_least,
+    assert_angles_at_most,
     assert_configurations_covered,
     assert_conforming,
     bound_degrees,
     certified_settings,
     mesh_cases,
     threshold_cases,
+    upper_degrees,
     vertex_value_cases,
 )
 
@@ -123,6 +125,9 @@ def check_case(case: MeshCase, tally: Tally) -> None:
     assert_conforming(m, oriented=bound is not None)
     n_configs = assert_configurations_covered(m)
     smallest = float(m.angles().min()) if bound is None else assert_angles_at_least(m, bound)
+    upper = upper_degrees(case.alpha, case.balance, case.keep)
+    if upper is not None:
+        assert_angles_at_most(m, upper)
     target(-smallest, label=f"negated smallest angle, alpha={case.alpha} {case.balance} keep={case.keep}")
     tally.add(case, int(m.triangles.shape[0]), n_configs, smallest, bound)
 
