@@ -100,6 +100,51 @@ def draw_search(path: Path, run):
     _save(fig, path)
 
 
+def write_upper_section(w, run):
+    """The largest-angle table and its argument (:mod:`prover.upper`)."""
+    from .pipeline import PAPER_ALPHA, policy_name
+    uppers = getattr(run, "uppers", {})
+    if not uppers:
+        return
+    w("## Largest angle\n")
+    w("Each certificate also bounds every angle from above (key `upper`). The endpoint "
+      "lemma does not give the largest angle (the test dot - c cross is convex in the "
+      "moving vertex's own parameter), but at vertex A the test is linear in B and in C, "
+      "so for A fixed its minimum over the other two parameters is at one of 4 corners, "
+      "and there it is a quadratic in A's parameter with non-negative leading coefficient "
+      "|dA|^2: its minimum on [0, 1] is decided exactly. So every case's largest angle is "
+      "known exactly (its cotangent is p + q sqrt(r), compared exactly across cases), the "
+      "bound is a 6-decimal Phi just above the largest, and c >= cot(Phi) is the rational "
+      "of the exact test every (case, vertex, corner of the other two) passes. The "
+      "checker repeats all of it with its own code (claim 7 of `certificates/check.py`).\n")
+    w("| balance | all-zero | alpha | certified largest angle (deg) | max angle enclosure (deg) | limiting cases | witness |")
+    w("|---|---|---|---|---|---|---|")
+    for (mode, keep, alpha), up in sorted(uppers.items()):
+        keys = run.keys[(mode, keep)]
+        tag = " (paper)" if alpha == PAPER_ALPHA else " (best)"
+        lo, hi = up.enclosure
+        p = up.peak
+        where = ("at an end" if p.param.q == 0 and p.param.p in (0, 1)
+                 else f"s = {float(p.param.p + p.param.q * p.param.r ** 0.5):.6f}")
+        w(f"| {mode} | {policy_name(keep)} | {float(alpha):.6f}{tag} | <= {float(up.degrees):.6f} | "
+          f"[{float(lo):.10f}, {float(hi):.10f}] | {len(up.limiting)} | `{case_id(keys[up.top])}` "
+          f"= `{keys[up.top]}`, angle at vertex {p.vertex}, segment ends {list(p.corner)} "
+          f"({where}) |")
+    w("")
+    w("**Which cases.** With all-zero triangles dropped, at the paper's alpha the largest "
+      "angle is the half of an unsplit leaf with its right-angle vertex outside and both "
+      "leg cuts at alpha (from the far acute vertex and from the right-angle vertex): "
+      "180 - atan(alpha / (1 - alpha)); `tests/test_tightness_upper.py` meshes it within "
+      "2.2e-7 deg of the bound. At the best alpha, and with all-zero triangles kept, it "
+      "is the side triangle (centre, (0,0), (1,0)) of a split leaf with (0,0) warped "
+      "along (-1,1) and (1,0) along (1,1) (and, kept, the centre towards (0,0)). There "
+      "the two directions are the two neighbours' diagonals in opposite orientations, "
+      "which the prover enumerates (both orientations of every unsplit leaf) but the "
+      "mesher's single diagonal rule cannot produce, and a big left neighbour (centre "
+      "edge (-1,1)) forbids the split of the leaf's top by 2:1 balance: those bounds are "
+      "sound for the model, not tight for this mesher.\n")
+
+
 def write_report(run, outdir: Path):
     from .pipeline import PAPER_ALPHA, certificate_name, policy_name
     figs = outdir / "figures"
@@ -142,6 +187,7 @@ def write_report(run, outdir: Path):
       "situation); that case improves as alpha grows, because the cut point moves away "
       "from the vertex faster than the warp grows. It is overtaken near the best alpha by "
       "a leg triangle with two warped vertices, which worsens with alpha.\n")
+    write_upper_section(w, run)
     w("## Model and assumptions\n")
     w("* Quadtree: leaves are squares; balance `corner` bounds the size ratio of leaves "
       "sharing an edge or a corner by 2, `edge` only of leaves sharing an edge.")
