@@ -169,7 +169,9 @@ def test_committed_certificate_is_reproduced_byte_for_byte():
     configs, stats = enumeration("corner")
     cases = case_set("corner", False)
     res = certify(cases, PAPER_ALPHA, "corner", False, quiet=True)
-    text = certificate.dumps(certificate.build(res, configs, cases, stats))
+    from prover.upper import certify_upper
+    text = certificate.dumps(certificate.build(res, configs, cases, stats,
+                                               upper=certify_upper(cases, PAPER_ALPHA)))
     committed = (CERTS / "corner-drop-alpha-0.309017.json").read_text()
     assert json.loads(committed)["tools"] == json.loads(text)["tools"] or pytest.skip(
         "tool versions differ from the committed certificate's")
