@@ -5,9 +5,9 @@ proof is about, and it is rigorous: a triangle passes only when every one of its
 computed exactly from its three float vertices, is at least ``B`` degrees.
 
 For a corner with edge vectors ``u`` and ``v`` the angle is at least ``B`` degrees
-iff ``cross(u, v) > 0`` and ``cross(u, v) >= tan(B) dot(u, v)`` (here ``B < 45``).  In a triangle the cross
-product ``C`` (twice the area) is the same at all three corners and the smallest angle
-has the largest dot product, so one test per triangle suffices::
+(here ``B < 45``) iff ``cross(u, v) > 0`` and ``cross(u, v) >= tan(B) dot(u, v)``.  In
+a triangle the cross product ``C`` (twice the area) is the same at all three corners and
+the smallest angle has the largest dot product, so one test per triangle suffices::
 
     C - t * max(d_a, d_b, d_c, 0) > err
 
