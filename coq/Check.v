@@ -1,0 +1,702 @@
+(** * A checker of [Spec.min_angle_theorem], written in Gallina and proven sound.
+
+    [check] derives every output triangle from the configurations itself (stencil, sign
+    patterns, warp edges), computes its three segments from alpha in exact [Q], and tests
+    the 8 corners of its box of positions: [cross > 0] and [cross - t dot >= 0] at each
+    vertex.  Triangles met before are looked up in a table (a [PositiveMap] keyed by an
+    encoding of the triangle, compared exactly after the look-up), so each distinct
+    triangle is computed once.  [check_sound] proves that [check = true] and
+    [tan theta <= t] give the theorem, using:
+    - the endpoint lemma, proven once for all triangles ([concave1], [box]): along each
+      segment parameter, [cross] is affine and [cross - t dot] is a polynomial of degree
+      at most 2 whose square term is [-t |d|^2 x^2 <= 0], so its value is at least the
+      chord between the segment's ends; a function with that property in each of three
+      parameters that is positive (non-negative) at the 8 corners is so on the box;
+    - [angle_ge]: [cross > 0], [cross - t dot >= 0] and [tan theta <= t] give
+      [acos (dot / (|u| |v|)) >= theta]. *)
+
+From Coq Require Import Reals QArith Qreals ZArith List Bool Lra Psatz.
+From Coq Require Import FSets.FMapPositive.
+From GradedMesh Require Import Spec.
+Import ListNotations.
+
+(** ** The checker (exact rationals) *)
+
+Definition qadd (a b : qpoint) : qpoint := (fst a + fst b, snd a + snd b)%Q.
+Definition qsub (a b : qpoint) : qpoint := (fst a - fst b, snd a - snd b)%Q.
+Definition qscale (k : Q) (a : qpoint) : qpoint := (k * fst a, k * snd a)%Q.
+
+(** The two ends of the segment of an output vertex (in lowest terms, [Qred], which keeps
+    the numbers small). *)
+Definition qred_pt (a : qpoint) : qpoint := (Qred (fst a), Qred (snd a)).
+
+Definition segment (alpha : Q) (v : vertex_kind) : qpoint * qpoint :=
+  match v with
+  | Fixed p => (p, p)
+  | Warp p e => (p, qred_pt (qadd p (qscale alpha e)))
+  | OnEdge p q => (qred_pt (qadd p (qscale alpha (qsub q p))),
+                   qred_pt (qadd p (qscale (1 - alpha) (qsub q p))))
+  end.
+
+(** Cross and dot products of two vectors. *)
+Definition qcross (u v : qpoint) : Q := (fst u * snd v - snd u * fst v)%Q.
+Definition qdot (u v : qpoint) : Q := (fst u * fst v + snd u * snd v)%Q.
+
+Definition qlt (x y : Q) : bool := negb (Qle_bool y x).
+
+(** At the corner [a b c]: [cross > 0] and [cross - t dot >= 0] at each vertex, with
+    [u = b - a], [v = c - a], [w = c - b]: the dot products at [a], [b], [c] are
+    [u.v], [-(w.u)] and [v.w]. *)
+Definition check_corner (t : Q) (a b c : qpoint) : bool :=
+  let u := qred_pt (qsub b a) in let v := qred_pt (qsub c a) in
+  let w := qred_pt (qsub c b) in
+  let x := qcross u v in
+  qlt 0 x && Qle_bool (t * qdot u v) x && Qle_bool (- (t * qdot w u)) x
+  && Qle_bool (t * qdot v w) x.
+
+Definition triangle : Type := (vertex_kind * vertex_kind * vertex_kind)%type.
+
+Definition ends (alpha : Q) (v : vertex_kind) : list qpoint :=
+  let '(a, b) := segment alpha v in [a; b].
+
+Definition check_triangle (alpha t : Q) (tri : triangle) : bool :=
+  let '(va, vb, vc) := tri in
+  forallb (fun a => forallb (fun b => forallb (fun c => check_corner t a b c)
+    (ends alpha vc)) (ends alpha vb)) (ends alpha va).
+
+(** The table of triangles already checked: an encoding of a triangle as a [positive]
+    (a prefix code of its numbers), used only to find candidates; a hit counts only when
+    the stored triangle equals the one looked up. *)
+Fixpoint push_pos (p acc : positive) : positive :=
+  match p with
+  | xH => xO acc
+  | xO p' => push_pos p' (xO (xI acc))
+  | xI p' => push_pos p' (xI (xI acc))
+  end.
+
+Definition push_Z (z : Z) (acc : positive) : positive :=
+  match z with
+  | Z0 => xO (xO acc)
+  | Zpos p => push_pos p (xI (xO acc))
+  | Zneg p => push_pos p (xI acc)
+  end.
+
+Definition push_pt (p : qpoint) (acc : positive) : positive :=
+  push_pos (Qden (snd p)) (push_Z (Qnum (snd p))
+    (push_pos (Qden (fst p)) (push_Z (Qnum (fst p)) acc))).
+
+Definition push_kind (v : vertex_kind) (acc : positive) : positive :=
+  match v with
+  | Fixed p => push_pt p (xO (xO acc))
+  | Warp p e => push_pt e (push_pt p (xI (xO acc)))
+  | OnEdge p q => push_pt q (push_pt p (xI acc))
+  end.
+
+Definition key (tri : triangle) : positive :=
+  let '(a, b, c) := tri in push_kind c (push_kind b (push_kind a xH)).
+
+Definition q_eqb (a b : Q) : bool := Z.eqb (Qnum a) (Qnum b) && Pos.eqb (Qden a) (Qden b).
+Definition pt_eqb (a b : qpoint) : bool := q_eqb (fst a) (fst b) && q_eqb (snd a) (snd b).
+Definition kind_eqb (v w : vertex_kind) : bool :=
+  match v, w with
+  | Fixed p, Fixed q => pt_eqb p q
+  | Warp p e, Warp q f => pt_eqb p q && pt_eqb e f
+  | OnEdge p q, OnEdge r s => pt_eqb p r && pt_eqb q s
+  | _, _ => false
+  end.
+Definition tri_eqb (x y : triangle) : bool :=
+  let '(a, b, c) := x in let '(d, e, f) := y in kind_eqb a d && kind_eqb b e && kind_eqb c f.
+
+Definition table : Type := PositiveMap.t triangle.
+
+Definition step (alpha t : Q) (st : table * bool) (tri : triangle) : table * bool :=
+  let '(m, ok) := st in
+  if ok then
+    let k := key tri in
+    match PositiveMap.find k m with
+    | Some old => if tri_eqb tri old then (m, true) else (m, check_triangle alpha t tri)
+    | None => if check_triangle alpha t tri then (PositiveMap.add k tri m, true)
+              else (m, false)
+    end
+  else (m, false).
+
+(** A second table, one level up: the output triangles of one stencil triangle of one
+    configuration and pattern are the product of the choices of its three vertices (a
+    [slot] each: fixed, warped along one of a list of edges, or a cut point), and many
+    configurations share that product; it is checked once. *)
+Inductive slot := SFixed (p : qpoint) | SWarp (p : qpoint) (es : list qpoint) | SEdge (p q : qpoint).
+
+Definition slot_of (c : config) (s : signs) (r : point_ref) : slot :=
+  match r with
+  | Vert i => if (sign s i =? 0)%Z then SWarp (corner c i) (edges c i) else SFixed (corner c i)
+  | Cut i j => SEdge (corner c i) (corner c j)
+  end.
+
+Definition slot_kinds (sl : slot) : list vertex_kind :=
+  match sl with
+  | SFixed p => [Fixed p]
+  | SWarp p es => map (Warp p) es
+  | SEdge p q => [OnEdge p q]
+  end.
+
+Definition slots3 : Type := (slot * slot * slot)%type.
+
+Definition product (x : slots3) : list triangle :=
+  let '(a, b, c) := x in
+  flat_map (fun va => flat_map (fun vb => map (fun vc => (va, vb, vc))
+    (slot_kinds c)) (slot_kinds b)) (slot_kinds a).
+
+Definition slots (keep_all_zero : bool) (c : config) : list slots3 :=
+  flat_map (fun s => map (fun '(ra, rb, rc) => (slot_of c s ra, slot_of c s rb, slot_of c s rc))
+    (stencil keep_all_zero s)) (patterns keep_all_zero).
+
+Definition push_slot (sl : slot) (acc : positive) : positive :=
+  match sl with
+  | SFixed p => push_pt p (xO (xO acc))
+  | SWarp p es => fold_left (fun a e => push_pt e a) es (push_pt p (xI (xO acc)))
+  | SEdge p q => push_pt q (push_pt p (xI acc))
+  end.
+
+Definition skey (x : slots3) : positive :=
+  let '(a, b, c) := x in push_slot c (push_slot b (push_slot a xH)).
+
+Fixpoint pts_eqb (l l' : list qpoint) : bool :=
+  match l, l' with
+  | [], [] => true
+  | p :: l, p' :: l' => pt_eqb p p' && pts_eqb l l'
+  | _, _ => false
+  end.
+
+Definition slot_eqb (x y : slot) : bool :=
+  match x, y with
+  | SFixed p, SFixed q => pt_eqb p q
+  | SWarp p es, SWarp q fs => pt_eqb p q && pts_eqb es fs
+  | SEdge p q, SEdge r s => pt_eqb p r && pt_eqb q s
+  | _, _ => false
+  end.
+
+Definition slots_eqb (x y : slots3) : bool :=
+  let '(a, b, c) := x in let '(d, e, f) := y in slot_eqb a d && slot_eqb b e && slot_eqb c f.
+
+Definition state : Type := (PositiveMap.t slots3 * table * bool)%type.
+
+Definition fresh (alpha t : Q) (m1 : PositiveMap.t slots3) (m2 : table) (x : slots3) : state :=
+  let '(m2', ok) := fold_left (step alpha t) (product x) (m2, true) in
+  if ok then (PositiveMap.add (skey x) x m1, m2', true) else (m1, m2', false).
+
+Definition step2 (alpha t : Q) (st : state) (x : slots3) : state :=
+  let '(m1, m2, ok) := st in
+  if ok then
+    match PositiveMap.find (skey x) m1 with
+    | Some old => if slots_eqb x old then st else fresh alpha t m1 m2 x
+    | None => fresh alpha t m1 m2 x
+    end
+  else st.
+
+Definition check_all (keep_all_zero : bool) (alpha t : Q) (configurations : list config)
+    : bool :=
+  snd (fold_left (fun st c => fold_left (step2 alpha t) (slots keep_all_zero c) st)
+         configurations (PositiveMap.empty slots3, PositiveMap.empty triangle, true)).
+
+(** The whole check: 0 < theta < 90 degrees, t >= 0, and every derived triangle. *)
+Definition check (keep_all_zero : bool) (alpha theta t : Q) (configurations : list config)
+    : bool :=
+  qlt 0 theta && qlt theta 90 && Qle_bool 0 t && check_all keep_all_zero alpha t configurations.
+
+(** ** Soundness of the table *)
+
+Lemma q_eqb_eq a b : q_eqb a b = true -> a = b.
+Proof.
+  destruct a as [n d], b as [n' d']; unfold q_eqb; simpl.
+  rewrite andb_true_iff, Z.eqb_eq, Pos.eqb_eq; intros [-> ->]; reflexivity.
+Qed.
+
+Lemma pt_eqb_eq a b : pt_eqb a b = true -> a = b.
+Proof.
+  destruct a, b; unfold pt_eqb; simpl; rewrite andb_true_iff; intros [H1 H2].
+  now rewrite (q_eqb_eq _ _ H1), (q_eqb_eq _ _ H2).
+Qed.
+
+Lemma kind_eqb_eq v w : kind_eqb v w = true -> v = w.
+Proof.
+  destruct v, w; simpl; try discriminate; rewrite ?andb_true_iff;
+    intros; repeat match goal with H : _ /\ _ |- _ => destruct H end;
+    repeat match goal with H : pt_eqb _ _ = true |- _ => apply pt_eqb_eq in H end;
+    subst; reflexivity.
+Qed.
+
+Lemma tri_eqb_eq x y : tri_eqb x y = true -> x = y.
+Proof.
+  destruct x as [[a b] c], y as [[d e] f]; simpl; rewrite !andb_true_iff.
+  intros [[H1 H2] H3].
+  now rewrite (kind_eqb_eq _ _ H1), (kind_eqb_eq _ _ H2), (kind_eqb_eq _ _ H3).
+Qed.
+
+Definition table_ok (alpha t : Q) (m : table) : Prop :=
+  forall k tri, PositiveMap.find k m = Some tri -> check_triangle alpha t tri = true.
+
+Lemma step_ok alpha t m ok tri :
+  table_ok alpha t m ->
+  table_ok alpha t (fst (step alpha t (m, ok) tri)) /\
+  (snd (step alpha t (m, ok) tri) = true -> ok = true /\ check_triangle alpha t tri = true).
+Proof.
+  intros Hm; unfold step.
+  destruct ok; [| simpl; split; [exact Hm | discriminate]].
+  destruct (PositiveMap.find (key tri) m) as [old |] eqn:Hf.
+  - destruct (tri_eqb tri old) eqn:He; simpl; split; auto.
+    intros _; split; auto; rewrite (tri_eqb_eq _ _ He); exact (Hm _ _ Hf).
+  - destruct (check_triangle alpha t tri) eqn:Hc; simpl; split; try discriminate; auto.
+    intros k x; destruct (Pos.eq_dec k (key tri)) as [-> | Hne].
+    + rewrite PositiveMap.gss; intros [= <-]; exact Hc.
+    + rewrite PositiveMap.gso by exact Hne; apply Hm.
+Qed.
+
+Lemma fold_step_ok alpha t l : forall m ok,
+  table_ok alpha t m ->
+  table_ok alpha t (fst (fold_left (step alpha t) l (m, ok))) /\
+  (snd (fold_left (step alpha t) l (m, ok)) = true ->
+   ok = true /\ forall tri, In tri l -> check_triangle alpha t tri = true).
+Proof.
+  induction l as [| x l IH]; intros m ok Hm; cbn [fold_left].
+  - split; [exact Hm | simpl; intros ->; split; [reflexivity | contradiction]].
+  - destruct (step_ok alpha t m ok x Hm) as [Hm' Hs].
+    destruct (step alpha t (m, ok) x) as [m' ok'] eqn:E; simpl in Hm', Hs.
+    destruct (IH m' ok' Hm') as [H1 H2]; split; [exact H1 |].
+    intros H; destruct (H2 H) as [-> Hall]; destruct (Hs eq_refl) as [-> Hx].
+    split; [reflexivity | intros tri [<- | Hin]; auto].
+Qed.
+
+Lemma pts_eqb_eq l l' : pts_eqb l l' = true -> l = l'.
+Proof.
+  revert l'; induction l as [| p l IH]; intros [| p' l']; simpl; try discriminate; auto.
+  rewrite andb_true_iff; intros [H1 H2]; now rewrite (pt_eqb_eq _ _ H1), (IH _ H2).
+Qed.
+
+Lemma slots_eqb_eq x y : slots_eqb x y = true -> x = y.
+Proof.
+  assert (E : forall a b, slot_eqb a b = true -> a = b).
+  { intros [p | p es | p q] [p' | p' es' | p' q']; simpl; try discriminate;
+      rewrite ?andb_true_iff; intros;
+      repeat match goal with H : _ /\ _ |- _ => destruct H end;
+      repeat match goal with
+             | H : pt_eqb _ _ = true |- _ => apply pt_eqb_eq in H
+             | H : pts_eqb _ _ = true |- _ => apply pts_eqb_eq in H
+             end; subst; reflexivity. }
+  destruct x as [[a b] c], y as [[d e] f]; simpl; rewrite !andb_true_iff.
+  intros [[H1 H2] H3]; now rewrite (E _ _ H1), (E _ _ H2), (E _ _ H3).
+Qed.
+
+Definition slots_ok (alpha t : Q) (m : PositiveMap.t slots3) : Prop :=
+  forall k x, PositiveMap.find k m = Some x ->
+  forall tri, In tri (product x) -> check_triangle alpha t tri = true.
+
+Definition inv (alpha t : Q) (st : state) : Prop :=
+  slots_ok alpha t (fst (fst st)) /\ table_ok alpha t (snd (fst st)).
+
+Lemma fresh_ok alpha t m1 m2 x :
+  inv alpha t (m1, m2, true) ->
+  inv alpha t (fresh alpha t m1 m2 x) /\
+  (snd (fresh alpha t m1 m2 x) = true ->
+   forall tri, In tri (product x) -> check_triangle alpha t tri = true).
+Proof.
+  intros [H1 H2]; unfold fresh; simpl in H1, H2.
+  destruct (fold_step_ok alpha t (product x) m2 true H2) as [H2' Hs].
+  destruct (fold_left (step alpha t) (product x) (m2, true)) as [m2' ok] eqn:E.
+  simpl in H2', Hs; destruct ok; simpl.
+  - destruct (Hs eq_refl) as [_ Hall]; split; [split; [| exact H2'] | exact (fun _ => Hall)].
+    unfold slots_ok; cbn [fst]; intros k y.
+    destruct (Pos.eq_dec k (skey x)) as [-> | Hne].
+    + rewrite PositiveMap.gss; intros [= <-]; exact Hall.
+    + rewrite PositiveMap.gso by exact Hne; apply H1.
+  - split; [split; [exact H1 | exact H2'] | discriminate].
+Qed.
+
+Lemma step2_ok alpha t st x :
+  inv alpha t st ->
+  inv alpha t (step2 alpha t st x) /\
+  (snd (step2 alpha t st x) = true ->
+   snd st = true /\ forall tri, In tri (product x) -> check_triangle alpha t tri = true).
+Proof.
+  destruct st as [[m1 m2] ok]; intros Hi; unfold step2.
+  destruct ok; [| split; [exact Hi | simpl; discriminate]].
+  destruct (PositiveMap.find (skey x) m1) as [old |] eqn:Hf.
+  - destruct (slots_eqb x old) eqn:He.
+    + split; [exact Hi | intros _; split; [reflexivity |]].
+      rewrite (slots_eqb_eq _ _ He); exact (proj1 Hi _ _ Hf).
+    + destruct (fresh_ok alpha t m1 m2 x Hi) as [A B]; split; [exact A | auto].
+  - destruct (fresh_ok alpha t m1 m2 x Hi) as [A B]; split; [exact A | auto].
+Qed.
+
+Lemma fold_step2_ok alpha t l : forall st,
+  inv alpha t st ->
+  inv alpha t (fold_left (step2 alpha t) l st) /\
+  (snd (fold_left (step2 alpha t) l st) = true ->
+   snd st = true /\ forall x, In x l -> forall tri, In tri (product x) ->
+   check_triangle alpha t tri = true).
+Proof.
+  induction l as [| x l IH]; intros st Hi; cbn [fold_left].
+  - split; [exact Hi | intros H; split; [exact H | contradiction]].
+  - destruct (step2_ok alpha t st x Hi) as [Hi' Hs].
+    destruct (IH _ Hi') as [H1 H2]; split; [exact H1 |].
+    intros H; destruct (H2 H) as [Hok Hall]; destruct (Hs Hok) as [Hok0 Hx].
+    split; [exact Hok0 | intros y [<- | Hin]; [exact Hx | exact (Hall y Hin)]].
+Qed.
+
+Lemma fold_configs_ok keep alpha t cs : forall st,
+  inv alpha t st ->
+  snd (fold_left (fun st c => fold_left (step2 alpha t) (slots keep c) st) cs st) = true ->
+  forall c x tri, In c cs -> In x (slots keep c) -> In tri (product x) ->
+  check_triangle alpha t tri = true.
+Proof.
+  induction cs as [| c cs IH]; intros st Hi H c' x tri Hc Hx Htri;
+    cbn [fold_left In] in *; [contradiction |].
+  destruct (fold_step2_ok alpha t (slots keep c) st Hi) as [Hi' Hs].
+  assert (Hok : snd (fold_left (step2 alpha t) (slots keep c) st) = true).
+  { set (st' := fold_left (step2 alpha t) (slots keep c) st) in *.
+    destruct st' as [[m1 m2] ok]; destruct ok; [reflexivity | exfalso; revert H].
+    assert (Hf : forall l m1 m2, fold_left (step2 alpha t) l (m1, m2, false) = (m1, m2, false)).
+    { intro l; induction l as [| y l IHl]; intros; cbn [fold_left]; [reflexivity |].
+      apply IHl. }
+    clear IH Hc Hx Htri Hs Hi'; generalize m1 m2; induction cs as [| d cs IHc]; intros n1 n2;
+      cbn [fold_left]; [simpl; intro E; discriminate E |].
+    rewrite Hf; apply IHc. }
+  destruct (Hs Hok) as [_ Hall].
+  destruct Hc as [<- | Hc]; [exact (Hall _ Hx _ Htri) |].
+  exact (IH _ Hi' H c' x tri Hc Hx Htri).
+Qed.
+
+(** ** From rationals to reals *)
+
+Open Scope R_scope.
+
+Lemma Q2R_1 : Q2R 1 = 1.
+Proof. unfold Q2R; simpl; field. Qed.
+
+Lemma Q2R_0 : Q2R 0 = 0.
+Proof. unfold Q2R; simpl; field. Qed.
+
+Lemma Q2R_red q : Q2R (Qred q) = Q2R q.
+Proof. apply Qeq_eqR, Qred_correct. Qed.
+
+Ltac q2r := repeat first [rewrite Q2R_red | rewrite Q2R_plus | rewrite Q2R_minus | rewrite Q2R_mult
+                         | rewrite Q2R_opp | rewrite Q2R_1 | rewrite Q2R_0].
+
+
+Definition lerp (P Q : point) (x : R) : point :=
+  (fst P + x * (fst Q - fst P), snd P + x * (snd Q - snd P)).
+
+Lemma position_lerp alpha v x :
+  position alpha v x = lerp (real (fst (segment alpha v))) (real (snd (segment alpha v))) x.
+Proof.
+  destruct v as [p | p e | p q];
+    unfold position, lerp, segment, real, qred_pt, qadd, qscale, qsub;
+    cbn [fst snd]; q2r; f_equal; ring.
+Qed.
+
+(** The test at the first vertex: [cross - t dot]. *)
+Definition test (t : R) (A B C : point) : R := cross A B C - t * dot A B C.
+
+Lemma check_corner_real t a b c :
+  check_corner t a b c = true ->
+  let A := real a in let B := real b in let C := real c in
+  cross A B C > 0 /\ test (Q2R t) A B C >= 0 /\ test (Q2R t) B C A >= 0 /\
+  test (Q2R t) C A B >= 0.
+Proof.
+  unfold check_corner, qlt; rewrite !andb_true_iff, negb_true_iff.
+  set (u := qred_pt (qsub b a)); set (v := qred_pt (qsub c a)); set (w := qred_pt (qsub c b)).
+  intros [[[H0 H1] H2] H3].
+  assert (H0' : ~ (qcross u v <= 0)%Q) by (rewrite <- Qle_bool_iff; congruence).
+  apply Qnot_le_lt, Qlt_Rlt in H0'.
+  apply Qle_bool_iff, Qle_Rle in H1; apply Qle_bool_iff, Qle_Rle in H2;
+    apply Qle_bool_iff, Qle_Rle in H3.
+  assert (Ex : Q2R (qcross u v) = cross (real a) (real b) (real c))
+    by (unfold u, v, qcross, qred_pt, qsub, cross, real; cbn [fst snd]; q2r; ring).
+  assert (Ea : Q2R (qdot u v) = dot (real a) (real b) (real c))
+    by (unfold u, v, qdot, qred_pt, qsub, dot, real; cbn [fst snd]; q2r; ring).
+  assert (Eb : Q2R (- (t * qdot w u)) = Q2R t * dot (real b) (real c) (real a))
+    by (unfold w, u, qdot, qred_pt, qsub, dot, real; cbn [fst snd]; q2r; ring).
+  assert (Ec : Q2R (t * qdot v w) = Q2R t * dot (real c) (real a) (real b))
+    by (unfold v, w, qdot, qred_pt, qsub, dot, real; cbn [fst snd]; q2r; ring).
+  rewrite Q2R_mult, Ea, Ex in H1; rewrite Eb, Ex in H2; rewrite Ec, Ex in H3;
+    rewrite Ex, Q2R_0 in H0'.
+  unfold test; simpl.
+  assert (Hb : cross (real b) (real c) (real a) = cross (real a) (real b) (real c))
+    by (unfold cross; ring).
+  assert (Hc : cross (real c) (real a) (real b) = cross (real a) (real b) (real c))
+    by (unfold cross; ring).
+  rewrite Hb, Hc; repeat split; lra.
+Qed.
+
+(** ** The endpoint lemma, once for all *)
+
+(** [f] lies above its chord on [0, 1] with a non-positive square term:
+    [f x - ((1 - x) f 0 + x f 1) = a x (x - 1)] with [a <= 0]. *)
+Definition concave1 (f : R -> R) : Prop :=
+  exists a, a <= 0 /\ forall x, f x = (1 - x) * f 0 + x * f 1 + a * x * (x - 1).
+
+Lemma concave1_ext f g : (forall x, f x = g x) -> concave1 g -> concave1 f.
+Proof.
+  intros E [a [Ha Hg]]; exists a; split; [exact Ha |].
+  intro x; rewrite (E x), (E 0), (E 1); apply Hg.
+Qed.
+
+Lemma concave1_chord f x : concave1 f -> 0 <= x <= 1 -> f x >= (1 - x) * f 0 + x * f 1.
+Proof.
+  intros [a [Ha Hf]] Hx; rewrite (Hf x).
+  assert (H1 : x * (x - 1) <= 0) by nra.
+  assert (H2 : a * (x * (x - 1)) >= 0) by nra.
+  rewrite Rmult_assoc; lra.
+Qed.
+
+(** A property kept by anything at or above a convex combination of two values. *)
+Definition upward (P : R -> Prop) : Prop :=
+  forall u v x w, 0 <= x <= 1 -> P u -> P v -> w >= (1 - x) * u + x * v -> P w.
+
+Lemma upward_pos : upward (fun w => w > 0).
+Proof. intros u v x w Hx Hu Hv Hw; nra. Qed.
+
+Lemma upward_nonneg : upward (fun w => w >= 0).
+Proof. intros u v x w Hx Hu Hv Hw; nra. Qed.
+
+Lemma concave1_up P f x :
+  upward P -> concave1 f -> P (f 0) -> P (f 1) -> 0 <= x <= 1 -> P (f x).
+Proof.
+  intros HP Hf H0 H1 Hx; exact (HP _ _ x _ Hx H0 H1 (concave1_chord f x Hf Hx)).
+Qed.
+
+(** Concave in each of three parameters and [P] at the 8 corners: [P] on the box. *)
+Lemma box P (F : R -> R -> R -> R) :
+  upward P ->
+  (forall y z, concave1 (fun x => F x y z)) ->
+  (forall x z, concave1 (fun y => F x y z)) ->
+  (forall x y, concave1 (fun z => F x y z)) ->
+  (forall i j k, In i [0; 1] -> In j [0; 1] -> In k [0; 1] -> P (F i j k)) ->
+  forall x y z, 0 <= x <= 1 -> 0 <= y <= 1 -> 0 <= z <= 1 -> P (F x y z).
+Proof.
+  intros HP Hx Hy Hz Hc x y z Ix Iy Iz.
+  assert (Sz : forall i j, In i [0; 1] -> In j [0; 1] -> P (F i j z)).
+  { intros i j Hi Hj; apply (concave1_up P (fun z => F i j z)); auto; apply Hc; simpl; auto. }
+  assert (Sy : forall i, In i [0; 1] -> P (F i y z)).
+  { intros i Hi; apply (concave1_up P (fun y => F i y z)); auto; apply Sz; simpl; auto. }
+  apply (concave1_up P (fun x => F x y z)); auto; apply Sy; simpl; auto.
+Qed.
+
+(** Along each vertex's segment, [test t] (and so [cross = test 0]) is concave. *)
+Lemma test_slot1 t P0 P1 B C : 0 <= t -> concave1 (fun x => test t (lerp P0 P1 x) B C).
+Proof.
+  intros Ht; destruct P0 as [a b], P1 as [c d], B as [e f], C as [g h].
+  exists (- t * ((c - a) * (c - a) + (d - b) * (d - b))); split.
+  - pose proof (Rle_0_sqr (c - a)); pose proof (Rle_0_sqr (d - b)); unfold Rsqr in *.
+    assert (0 <= t * ((c - a) * (c - a) + (d - b) * (d - b))) by (apply Rmult_le_pos; lra).
+    lra.
+  - intro x; unfold test, cross, dot, lerp; simpl; ring.
+Qed.
+
+Lemma test_slot2 t A P0 P1 C : concave1 (fun x => test t A (lerp P0 P1 x) C).
+Proof.
+  destruct A as [a b], P0 as [c d], P1 as [e f], C as [g h].
+  exists 0; split; [lra | intro x; unfold test, cross, dot, lerp; simpl; ring].
+Qed.
+
+Lemma test_slot3 t A B P0 P1 : concave1 (fun x => test t A B (lerp P0 P1 x)).
+Proof.
+  destruct A as [a b], B as [c d], P0 as [e f], P1 as [g h].
+  exists 0; split; [lra | intro x; unfold test, cross, dot, lerp; simpl; ring].
+Qed.
+
+Lemma cross_test A B C : cross A B C = test 0 A B C.
+Proof. unfold test; ring. Qed.
+
+Lemma cross_rot A B C : cross B C A = cross A B C.
+Proof. unfold cross; ring. Qed.
+
+Lemma lerp_0 P Q : lerp P Q 0 = P.
+Proof. destruct P, Q; unfold lerp; simpl; f_equal; ring. Qed.
+
+Lemma lerp_1 P Q : lerp P Q 1 = Q.
+Proof. destruct P, Q; unfold lerp; simpl; f_equal; ring. Qed.
+
+(** ** The angle *)
+
+Lemma angle_ge (A B C : point) (t th : R) :
+  0 < th < PI / 2 -> tan th <= t -> cross A B C > 0 -> test t A B C >= 0 ->
+  angle A B C >= th.
+Proof.
+  intros [Th0 Th1] Ht Hx Htest; unfold test in Htest.
+  destruct A as [a b], B as [c d], C as [e f]; unfold angle, dist, cross, dot in *; simpl in *.
+  set (ux := c - a) in *; set (uy := d - b) in *; set (vx := e - a) in *; set (vy := f - b) in *.
+  set (X := ux * vy - uy * vx) in *; set (D := ux * vx + uy * vy) in *.
+  assert (HPI : 0 < PI) by exact PI_RGT_0.
+  assert (Hu : 0 <= ux * ux + uy * uy) by nra.
+  assert (Hv : 0 <= vx * vx + vy * vy) by nra.
+  rewrite <- sqrt_mult_alt by exact Hu.
+  assert (HN2 : (ux * ux + uy * uy) * (vx * vx + vy * vy) = X * X + D * D)
+    by (unfold X, D; ring).
+  rewrite HN2; set (N := sqrt (X * X + D * D)).
+  assert (HN : 0 < N) by (apply sqrt_lt_R0; nra).
+  assert (HNN : N * N = X * X + D * D) by (apply sqrt_sqrt; nra).
+  assert (Hc : 0 < cos th) by (apply cos_gt_0; lra).
+  assert (Hs : 0 < sin th) by (apply sin_gt_0; lra).
+  assert (Hsc : sin th * sin th + cos th * cos th = 1)
+    by (pose proof (sin2_cos2 th) as E; unfold Rsqr in E; lra).
+  assert (Htan : sin th <= t * cos th).
+  { unfold tan in Ht; apply (Rmult_le_compat_r (cos th)) in Ht; [| lra].
+    unfold Rdiv in Ht; rewrite Rmult_assoc, Rinv_l in Ht by lra; lra. }
+  assert (HDN : D <= cos th * N).
+  { assert (HcN : 0 <= cos th * N) by (apply Rmult_le_pos; lra).
+    destruct (Rle_or_lt D 0) as [HD | HD]; [lra |].
+    assert (HsD : sin th * D <= cos th * X).
+    { assert (S1 : sin th * D <= t * cos th * D) by (apply Rmult_le_compat_r; lra).
+      assert (S2 : cos th * (t * D) <= cos th * X) by (apply Rmult_le_compat_l; lra).
+      lra. }
+    assert (E1 : D * D = sin th * sin th * (D * D) + cos th * cos th * (D * D))
+      by (replace (D * D) with ((sin th * sin th + cos th * cos th) * (D * D)) at 1
+            by (rewrite Hsc; ring); ring).
+    assert (E2 : (sin th * D) * (sin th * D) <= (cos th * X) * (cos th * X)).
+    { assert (0 <= sin th * D) by (apply Rmult_le_pos; lra).
+      apply Rmult_le_compat; lra. }
+    assert (E3 : (cos th * N) * (cos th * N)
+                 = cos th * cos th * (X * X) + cos th * cos th * (D * D)).
+    { replace ((cos th * N) * (cos th * N)) with (cos th * cos th * (N * N)) by ring.
+      rewrite HNN; ring. }
+    apply Rsqr_incr_0_var; [unfold Rsqr; lra | exact HcN]. }
+  assert (Hx1 : D / N <= cos th).
+  { apply (Rmult_le_reg_r N); [exact HN |].
+    unfold Rdiv; rewrite Rmult_assoc, Rinv_l by lra; lra. }
+  assert (Hb : -1 <= D / N <= 1).
+  { assert (HX2 : 0 <= X * X) by (apply Rle_0_sqr).
+    assert (Habs : - N <= D <= N).
+    { split; [cut (- D <= N); [lra |] |];
+        apply Rsqr_incr_0_var; unfold Rsqr; lra. }
+    split; apply (Rmult_le_reg_r N); try exact HN; unfold Rdiv;
+      rewrite Rmult_assoc, Rinv_l by lra; lra. }
+  destruct (Rle_or_lt th (acos (D / N))) as [H | H]; [lra | exfalso].
+  pose proof (acos_bound (D / N)) as Ha.
+  pose proof (cos_decreasing_1 (acos (D / N)) th ltac:(lra) ltac:(lra) ltac:(lra)
+                ltac:(lra) H) as Hcos.
+  rewrite cos_acos in Hcos by exact Hb; lra.
+Qed.
+
+(** ** Soundness *)
+
+Lemma triangle_good alpha theta t va vb vc xa xb xc :
+  0 < Q2R theta * PI / 180 < PI / 2 -> tan (Q2R theta * PI / 180) <= Q2R t -> 0 <= Q2R t ->
+  check_triangle alpha t (va, vb, vc) = true ->
+  0 <= xa <= 1 -> 0 <= xb <= 1 -> 0 <= xc <= 1 ->
+  good_triangle theta (position alpha va xa) (position alpha vb xb) (position alpha vc xc).
+Proof.
+  intros Hth Htan Ht Hchk Ia Ib Ic.
+  rewrite !position_lerp.
+  destruct (segment alpha va) as [a0 a1] eqn:Ea, (segment alpha vb) as [b0 b1] eqn:Eb,
+    (segment alpha vc) as [c0 c1] eqn:Ec; simpl.
+  unfold check_triangle, ends in Hchk; rewrite Ea, Eb, Ec in Hchk.
+  assert (Hcorner : forall i j k, In i [0; 1] -> In j [0; 1] -> In k [0; 1] ->
+    let A := lerp (real a0) (real a1) i in let B := lerp (real b0) (real b1) j in
+    let C := lerp (real c0) (real c1) k in
+    cross A B C > 0 /\ test (Q2R t) A B C >= 0 /\ test (Q2R t) B C A >= 0 /\
+    test (Q2R t) C A B >= 0).
+  { intros i j k Hi Hj Hk.
+    assert (Pick : forall (P0 P1 : qpoint) r, In r [0; 1] ->
+              exists p, In p [P0; P1] /\ lerp (real P0) (real P1) r = real p).
+    { intros P0 P1 r [<- | [<- | []]]; [exists P0 | exists P1];
+        (split; [simpl; auto | now rewrite ?lerp_0, ?lerp_1]). }
+    destruct (Pick a0 a1 i Hi) as [a [Ha ->]], (Pick b0 b1 j Hj) as [b [Hb ->]],
+      (Pick c0 c1 k Hk) as [c [Hc ->]].
+    rewrite forallb_forall in Hchk; specialize (Hchk a Ha).
+    rewrite forallb_forall in Hchk; specialize (Hchk b Hb).
+    rewrite forallb_forall in Hchk; specialize (Hchk c Hc).
+    exact (check_corner_real _ _ _ _ Hchk). }
+  set (LA := lerp (real a0) (real a1)); set (LB := lerp (real b0) (real b1));
+    set (LC := lerp (real c0) (real c1)).
+  assert (Ht0 : 0 <= 0) by lra.
+  assert (Hcross : cross (LA xa) (LB xb) (LC xc) > 0).
+  { apply (box (fun w => w > 0) (fun x y z => cross (LA x) (LB y) (LC z)) upward_pos);
+      auto.
+    - intros y z; eapply concave1_ext;
+        [| exact (test_slot1 0 (real a0) (real a1) (LB y) (LC z) Ht0)].
+      intro w; apply cross_test.
+    - intros x z; eapply concave1_ext; [| exact (test_slot2 0 (LA x) (real b0) (real b1) (LC z))].
+      intro w; apply cross_test.
+    - intros x y; eapply concave1_ext; [| exact (test_slot3 0 (LA x) (LB y) (real c0) (real c1))].
+      intro w; apply cross_test.
+    - intros i j k Hi Hj Hk; apply (Hcorner i j k Hi Hj Hk). }
+  assert (HA : test (Q2R t) (LA xa) (LB xb) (LC xc) >= 0).
+  { apply (box (fun w => w >= 0) (fun x y z => test (Q2R t) (LA x) (LB y) (LC z))
+             upward_nonneg); auto.
+    - intros y z; exact (test_slot1 _ (real a0) (real a1) (LB y) (LC z) Ht).
+    - intros x z; exact (test_slot2 _ (LA x) (real b0) (real b1) (LC z)).
+    - intros x y; exact (test_slot3 _ (LA x) (LB y) (real c0) (real c1)).
+    - intros i j k Hi Hj Hk; apply (Hcorner i j k Hi Hj Hk). }
+  assert (HB : test (Q2R t) (LB xb) (LC xc) (LA xa) >= 0).
+  { apply (box (fun w => w >= 0) (fun x y z => test (Q2R t) (LB y) (LC z) (LA x))
+             upward_nonneg); auto.
+    - intros y z; exact (test_slot3 _ (LB y) (LC z) (real a0) (real a1)).
+    - intros x z; exact (test_slot1 _ (real b0) (real b1) (LC z) (LA x) Ht).
+    - intros x y; exact (test_slot2 _ (LB y) (real c0) (real c1) (LA x)).
+    - intros i j k Hi Hj Hk; apply (Hcorner i j k Hi Hj Hk). }
+  assert (HC : test (Q2R t) (LC xc) (LA xa) (LB xb) >= 0).
+  { apply (box (fun w => w >= 0) (fun x y z => test (Q2R t) (LC z) (LA x) (LB y))
+             upward_nonneg); auto.
+    - intros y z; exact (test_slot2 _ (LC z) (real a0) (real a1) (LB y)).
+    - intros x z; exact (test_slot3 _ (LC z) (LA x) (real b0) (real b1)).
+    - intros x y; exact (test_slot1 _ (real c0) (real c1) (LA x) (LB y) Ht).
+    - intros i j k Hi Hj Hk; apply (Hcorner i j k Hi Hj Hk). }
+  unfold good_triangle; repeat split.
+  - exact Hcross.
+  - exact (angle_ge _ _ _ _ _ Hth Htan Hcross HA).
+  - apply (angle_ge _ _ _ _ _ Hth Htan); [rewrite cross_rot; exact Hcross | exact HB].
+  - apply (angle_ge _ _ _ _ _ Hth Htan); [rewrite <- cross_rot; exact Hcross | exact HC].
+Qed.
+
+Lemma theta_range theta :
+  qlt 0 theta = true -> qlt theta 90 = true -> 0 < Q2R theta * PI / 180 < PI / 2.
+Proof.
+  unfold qlt; rewrite !negb_true_iff; intros H0 H90.
+  assert (L0 : ~ (theta <= 0)%Q) by (rewrite <- Qle_bool_iff; congruence).
+  assert (L90 : ~ (90 <= theta)%Q) by (rewrite <- Qle_bool_iff; congruence).
+  apply Qnot_le_lt, Qlt_Rlt in L0; apply Qnot_le_lt, Qlt_Rlt in L90.
+  rewrite Q2R_0 in L0.
+  replace (Q2R 90) with 90 in L90 by (unfold Q2R; simpl; field).
+  pose proof PI_RGT_0; split; nra.
+Qed.
+
+Lemma kinds_slot c s r : kinds c s r = slot_kinds (slot_of c s r).
+Proof. destruct r; simpl; [destruct (sign s i =? 0)%Z |]; reflexivity. Qed.
+
+Lemma in_slots keep c s ra rb rc va vb vc :
+  In s (patterns keep) -> In (ra, rb, rc) (stencil keep s) ->
+  In va (kinds c s ra) -> In vb (kinds c s rb) -> In vc (kinds c s rc) ->
+  let x := (slot_of c s ra, slot_of c s rb, slot_of c s rc) in
+  In x (slots keep c) /\ In (va, vb, vc) (product x).
+Proof.
+  intros Hs Hr Ha Hb Hc; rewrite !kinds_slot in *; split.
+  - unfold slots; apply in_flat_map; exists s; split; [exact Hs |].
+    apply (in_map (fun '(ra, rb, rc) => (slot_of c s ra, slot_of c s rb, slot_of c s rc))
+             _ _ Hr).
+  - unfold product; apply in_flat_map; exists va; split; [exact Ha |].
+    apply in_flat_map; exists vb; split; [exact Hb |].
+    apply (in_map (fun vc => (va, vb, vc)) _ _ Hc).
+Qed.
+
+(** The checker is sound: [check = true] and [tan theta <= t] give the theorem. *)
+Theorem check_sound keep alpha theta t configurations :
+  check keep alpha theta t configurations = true ->
+  tan (Q2R theta * PI / 180) <= Q2R t ->
+  min_angle_theorem keep alpha theta configurations.
+Proof.
+  unfold check; rewrite !andb_true_iff; intros [[[H0 H90] Ht] Hall] Htan.
+  apply Qle_bool_iff, Qle_Rle in Ht; rewrite Q2R_0 in Ht.
+  intros c Hc s Hs ra rb rc Hr va vb vc Ha Hb Hc' xa xb xc Ia Ib Ic.
+  apply (triangle_good alpha theta t); auto; [apply theta_range; auto |].
+  destruct (in_slots keep c s ra rb rc va vb vc Hs Hr Ha Hb Hc') as [Hx Htri].
+  apply (fold_configs_ok keep alpha t configurations
+           (PositiveMap.empty _, PositiveMap.empty _, true) ltac:(split; intros k x;
+             simpl; rewrite PositiveMap.gempty; discriminate) Hall c _ _ Hc Hx Htri).
+Qed.
+
+(** No quadrilateral of the stencil falls through [split_quad] unsplit: every pattern
+    whose walk has four points gives two triangles. *)
+Lemma stencil_splits_every_quadrilateral keep :
+  forallb (fun s => negb (length (walk s) =? 4)%nat || (length (stencil keep s) =? 2)%nat)
+    (patterns keep) = true.
+Proof. destruct keep; vm_compute; reflexivity. Qed.
