@@ -113,7 +113,7 @@ def failing_lemma(build: Path, name: str, output: str) -> str:
     return ""
 
 
-def check_one(path: Path, build: Path) -> tuple[bool, str]:
+def check_one(path: Path, build: Path, show: bool = False) -> tuple[bool, str]:
     """Translate, compile and inspect one certificate; (verified, the line to print)."""
     start = time.monotonic()
     try:
@@ -140,10 +140,11 @@ def check_one(path: Path, build: Path) -> tuple[bool, str]:
     if bad:
         return False, f"COQ FAILED {path}: theorem {name} rests on {', '.join(bad)}"
     reals = sorted(n for n in found if n in REALS_AXIOMS)
+    listing = ("\n" + out[out.index("Axioms:"):].rstrip()) if show and found else ""
     return True, (f"COQ VERIFIED {path}: theorem {name}, {len(cert['configurations'])} "
                   f"configurations, angles >= {cert['threshold']['degrees']} deg, in "
                   f"{seconds:.1f} s, cpu {done.cpu:.1f} s (axioms: {', '.join(reals)}; "
-                  f"{len(found) - len(reals)} primitive-arithmetic specifications)")
+                  f"{len(found) - len(reals)} primitive-arithmetic specifications)" + listing)
 
 
 def main(argv=None) -> int:
@@ -151,6 +152,8 @@ def main(argv=None) -> int:
     parser.add_argument("certificates", nargs="+", type=Path, metavar="CERTIFICATE.json")
     parser.add_argument("--build", type=Path, default=Path("build/coq"))
     parser.add_argument("-j", "--jobs", type=int, default=2)
+    parser.add_argument("--print-assumptions", action="store_true",
+                        help="also print each theorem's Print Assumptions output")
     args = parser.parse_args(argv)
     if not coq_available():
         print(f"COQ ERROR: {MISSING}")
@@ -162,7 +165,7 @@ def main(argv=None) -> int:
         return 2
     status = 0
     with ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:
-        jobs = [pool.submit(check_one, p, args.build) for p in args.certificates]
+        jobs = [pool.submit(check_one, p, args.build, args.print_assumptions) for p in args.certificates]
         for job in as_completed(jobs):            # each line as soon as it is known
             ok, line = job.result()
             print(line, flush=True)
