@@ -144,7 +144,7 @@ def check_one(path: Path, build: Path, show: bool = False) -> tuple[bool, str]:
     return True, (f"COQ VERIFIED {path}: theorem {name}, {len(cert['configurations'])} "
                   f"configurations, angles >= {cert['threshold']['degrees']} deg, in "
                   f"{seconds:.1f} s, cpu {done.cpu:.1f} s (axioms: {', '.join(reals)}; "
-                  f"{len(found) - len(reals)} primitive-arithmetic specifications)" + listing)
+                  f"{len(found) - len(reals)} primitive-integer declarations and specifications)" + listing)
 
 
 def main(argv=None) -> int:
