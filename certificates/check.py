@@ -8,7 +8,9 @@ Usage::
 A certificate (``docs/certificate-format.md``) claims: for a warp parameter alpha, a
 balance mode and an all-zero policy, every triangle the mesher can output from a
 background triangle in any of the listed *configurations* is counter-clockwise and has
-every angle >= theta degrees.  This file re-derives and re-checks that claim with exact
+every angle >= theta degrees; and the list holds every configuration of every quadtree
+balanced in that mode, so the claim is about every background triangle of every such
+quadtree.  This file re-derives and re-checks that claim with exact
 rational (in fact integer) arithmetic, using only the standard library and nothing of the
 code that wrote the certificate.  It prints VERIFIED for a certificate only after every
 check below has passed; any failed check stops that certificate with a message naming the
@@ -53,10 +55,77 @@ What is checked, and why it suffices
 6. configuration and case ids match their content hashes, the counts match, and finally
    the SHA-256 of the canonical JSON matches.
 
-Not checked here: that the list of configurations is complete (that is the enumeration
-argument over balanced neighbourhoods, which this file takes as given), and that the
-mesher places its vertices on the stated segments (that is the model the statement
-describes).
+7. *Completeness.*  The list of configurations holds every configuration of every
+   quadtree balanced in the certificate's mode (``model.balance``): the checker derives
+   them itself, from the balance rule alone (:func:`own_enumeration`, argument below),
+   and fails the certificate, naming the missing configuration and a neighbourhood that
+   produces it, if one is not listed under any of the four rotations.  Listed
+   configurations it does not produce are allowed (they only make the claim stronger)
+   and counted in the VERIFIED line.  With 1-4: every triangle the mesher can output,
+   from every background triangle of every balanced quadtree, is a point of a case box,
+   and has every angle >= theta.
+
+What stays assumed is the model: that the mesher's background is the template fill of a
+quadtree balanced in the stated mode, that its output triangles are the stencil's (the
+rule of :func:`stencil`, which the test suite compares with the mesher's table), and
+that it puts every output vertex on the stated segment.
+
+Completeness: why the checker's enumeration misses nothing
+------------------------------------------------------------
+Lattice units: the leaf under study is ``L = [0, 8]^2``; its background triangle ``T``
+has its vertices among ``L``'s corners, side midpoints and centre.  A *configuration*
+is ``T`` with the *star* of each vertex (every background edge at it, as vectors).
+
+A. *What a star depends on.*  A background edge at a vertex ``v`` of ``T`` is an edge of
+   the fill of a leaf ``Q`` whose closed square contains ``v``; as ``v`` lies in ``L``,
+   such a ``Q`` is ``L`` or touches ``L`` (its *neighbourhood* ``N(L)``).  The fill of
+   ``Q`` is fixed by which of its sides are *split* (a smaller leaf across) and, when
+   none is, by its diagonal.  So a configuration is fixed by ``N(L)``, the fill of ``L``,
+   ``T``, and the fills of the leaves of ``N(L)`` that contain a vertex of ``T``.
+B. *Position.*  A rotation about ``L``'s centre moves any child position to the lower
+   left, so ``L`` is the lower-left child of its parent ``[0, 16]^2``.  Rotations keep
+   every triangle counter-clockwise with its right angle first, so they map the stencil's
+   output to the stencil's output and the cases along with it: configurations are
+   compared up to the four rotations only (a reflection swaps the acute vertices, and the
+   quadrilateral rule for ``+`` at the right angle would take the other diagonal).
+C. *Sizes.*  A leaf sharing a segment with ``L`` has side 4, 8 or 16 (both modes).  A leaf
+   ``Q`` meeting ``L`` only at a corner ``v``: in ``corner`` mode it touches ``L``, so
+   4 to 16; in ``edge`` mode let ``R`` be the leaf at ``v`` in a quadrant between ``L``'s
+   and ``Q``'s: ``R`` shares a segment of an axis ray from ``v`` with ``L`` and another
+   with ``Q``, so ``side(Q) <= 2 side(R) <= 32`` and ``side(Q) >= side(R) / 2 >= 2``.
+   So every leaf touching ``L`` has side 2 to 32 (``SMALLEST`` to ``4 * UNIT``).
+D. *The window is big enough.*  A leaf of side 32 cannot share a segment with ``L``, so
+   it meets ``L`` in a corner of both; only the origin can be a corner of a side-32 cell,
+   and only when the grandparent is ``[0, 32]^2``.  In that case the four side-32 cells
+   at the origin (``WINDOW``) are cells of the tree, and every leaf touching ``L`` (side
+   at most 32, aligned, touching ``[0, 8]^2``) lies in one of them; in the other three
+   positions of the grandparent no leaf of side 32 touches ``L`` and the leaves touching
+   it are cells of the side-16 grid, which is the same: they are what the window gives
+   when its four cells are split.  :func:`window_neighbourhoods` follows every cell that
+   touches ``L`` (leaf, or split into its children) down to side 2, so it meets every
+   real ``N(L)`` (follow the tree's own subdivision); it keeps a set only when every two
+   of its leaves and ``L`` obey the balance rule, which every real ``N(L)`` does.  It may
+   keep sets that no whole quadtree extends (leaves not touching ``L`` are not
+   constrained): that only adds configurations.
+E. *Fills.*  For a leaf ``Q`` of ``N(L)`` or ``L``, the status of a side is read off any
+   known leaf (of ``N(L)`` or ``L``) across it; with none, both are allowed.  The sides of
+   ``Q`` at a vertex ``v`` of ``T`` are always known: the leaf across such a side next to
+   ``v`` contains ``v``, so it touches ``L``; the four sides of ``L`` are known.  A side
+   of unknown status never has a vertex of ``T`` in its interior (``L`` would be across
+   it), so it changes only whether ``Q`` has a centre.  Both diagonals are allowed for
+   every unsplit leaf, so any diagonal rule of the mesher is covered (:func:`fills`).
+   The stars are the unions, over the leaves at each vertex, of the edges of their fills
+   (:func:`fill_segments`, the template rule), over every combination of their fills.
+F. *Nothing outside the window changes a star*: a leaf not touching ``L`` contains no
+   vertex of ``T`` and acts only through the status of a side of a neighbour that no
+   known leaf decides, which is left free (E).
+G. *The border of the root.*  Reflecting the quadtree across the root's sides (the root
+   becomes an inner cell of one four times as large, tiled by mirror images) keeps it
+   balanced and keeps every leaf's fill (a side on the root's border had nothing across,
+   so was unsplit; now an equal mirror leaf is across); repeated, it puts the window
+   inside.  A border configuration thus has the triangle of an interior one and stars
+   that are subsets of its stars; every case it produces (one per sign pattern and warp
+   edge) is a case of the interior one.
 
 Exit status: 0 when every certificate is VERIFIED, 1 when a check failed, 2 for a usage
 error or an unreadable or malformed file.
@@ -69,6 +138,7 @@ import itertools
 import json
 import re
 import sys
+import time
 from dataclasses import dataclass
 from fractions import Fraction
 from functools import lru_cache
@@ -580,23 +650,37 @@ class Grid:
     (exact, and much faster than Fractions)."""
 
     def __init__(self, cert: Certificate):
-        den = cert.alpha.denominator
-        for c in cert.configurations:
-            for p in c.triangle + tuple(e for es in c.edges for e in es):
-                den = _lcm(den, p[0].denominator, p[1].denominator)
-        for k in cert.cases:
-            for v in k.vertices:
-                for p in (v.point, v.other or v.point):
-                    den = _lcm(den, p[0].denominator, p[1].denominator)
-        self.D = den * cert.alpha.denominator   # segment ends P + alpha e are multiples
+        self.K = _points_denominator(cert)
+        self.D = _lcm(self.K, cert.alpha.denominator) * cert.alpha.denominator
+        # segment ends P + alpha e are multiples of 1 / D
 
     def __call__(self, p) -> tuple[int, int]:
         D = self.D
         return p[0].numerator * (D // p[0].denominator), p[1].numerator * (D // p[1].denominator)
 
+    def key(self, p) -> tuple[int, int]:
+        """``p`` times ``K``, the common denominator of the points and edges alone: case
+        keys on this scale do not depend on alpha, so certificates of one enumeration at
+        other alphas share them (:func:`configuration_keys`)."""
+        K = self.K
+        return p[0].numerator * (K // p[0].denominator), p[1].numerator * (K // p[1].denominator)
+
     def strings(self, key) -> list:
         """A key of integer vertex descriptors back as the id's lists of strings."""
-        return [[d[0], *(fmt(Fraction(x, self.D)) for x in d[1:])] for d in key]
+        return [[d[0], *(fmt(Fraction(x, self.K)) for x in d[1:])] for d in key]
+
+
+def _points_denominator(cert: Certificate) -> int:
+    """The least common denominator of every point, edge and case vertex."""
+    den = 1
+    for c in cert.configurations:
+        for p in c.triangle + tuple(e for es in c.edges for e in es):
+            den = _lcm(den, p[0].denominator, p[1].denominator)
+    for k in cert.cases:
+        for v in k.vertices:
+            for p in (v.point, v.other or v.point):
+                den = _lcm(den, p[0].denominator, p[1].denominator)
+    return den
 
 
 def expected_segment(v: Vertex, alpha: Fraction) -> tuple:
@@ -621,7 +705,7 @@ def index_cases(cert: Certificate, grid: Grid) -> dict:
     index: dict = {}
     for n, k in enumerate(cert.cases):
         where = f"case {k.id}"
-        key = tuple((v.kind, *grid(v.point), *(grid(v.other) if v.other else ()))
+        key = tuple((v.kind, *grid.key(v.point), *(grid.key(v.other) if v.other else ()))
                     for v in k.vertices)
         if key != min(rotations(key)):
             raise ClaimFailed(f"{where}: vertices are not in the canonical rotation")
@@ -656,11 +740,29 @@ def check_geometry(c: Config, grid: Grid) -> None:
 
 def configuration_cases(c: Config, table: dict, index: dict, grid: Grid) -> set:
     """Positions of the cases ``c`` produces over all sign patterns (claim 1)."""
-    Ts = [grid(p) for p in c.triangle]
-    Es = [[grid(e) for e in es] for es in c.edges]
+    Ts = tuple(grid.key(p) for p in c.triangle)
+    Es = tuple(tuple(grid.key(e) for e in es) for es in c.edges)
     found = set()
-    for signs, triangles in table.items():
-        for refs in triangles:
+    for signs, combo in configuration_keys(Ts, Es, tuple(sorted(table))):
+        n = index.get(combo)
+        if n is None:
+            strs = grid.strings(min(rotations(combo)))
+            raise CaseMissing(f"configuration {c.id}, sign pattern "
+                              f"{pattern_name(signs)}: triangle {strs} (case "
+                              f"K{short_hash(strs)}) is not in the certificate")
+        found.add(n)
+    return found
+
+
+@lru_cache(maxsize=None)
+def configuration_keys(Ts: tuple, Es: tuple, patterns: tuple) -> tuple:
+    """Every ``(sign pattern, case key)`` of the triangle ``Ts`` with the edges ``Es``
+    (integer points) under the stencil, for the given sign patterns.  Cached: the
+    certificates of one enumeration at several alphas ask for the same keys."""
+    keep = (0, 0, 0) in patterns
+    out = []
+    for signs in patterns:
+        for refs in stencil(signs, keep):
             options = []
             for ref in refs:
                 if ref[0] == "c":
@@ -669,15 +771,8 @@ def configuration_cases(c: Config, table: dict, index: dict, grid: Grid) -> set:
                     options.append([("fixed", *Ts[ref[1]])])
                 else:
                     options.append([("warp", *Ts[ref[1]], *e) for e in Es[ref[1]]])
-            for combo in itertools.product(*options):
-                n = index.get(combo)
-                if n is None:
-                    strs = grid.strings(min(rotations(combo)))
-                    raise CaseMissing(f"configuration {c.id}, sign pattern "
-                                      f"{pattern_name(signs)}: triangle {strs} (case "
-                                      f"K{short_hash(strs)}) is not in the certificate")
-                found.add(n)
-    return found
+            out += [(signs, combo) for combo in itertools.product(*options)]
+    return tuple(out)
 
 
 def corner_products(a, b, c):
@@ -778,6 +873,346 @@ def check_counts_and_hash(cert: Certificate) -> str:
     return sha
 
 
+# ------------------------------------------------- completeness: the checker's own enumeration
+
+class ConfigurationMissing(CheckError):
+    """A configuration that a balanced quadtree produces is not in the certificate."""
+
+
+#: Lattice units per leaf side: the leaf under study is ``L = [0, UNIT]^2``.
+UNIT = 8
+LEAF = (0, 0, UNIT)
+#: The window: the four aligned cells of side ``4 UNIT`` with a corner at ``L``'s
+#: lower-left corner (``L`` is the lower-left grandchild of the upper-right one).
+WINDOW = tuple((x, y, 4 * UNIT) for y in (-4 * UNIT, 0) for x in (-4 * UNIT, 0))
+#: No leaf touching ``L`` is smaller than this (see :func:`window_neighbourhoods`).
+SMALLEST = UNIT // 4
+
+
+def _touch(a, b) -> bool:
+    """The closed squares ``(x, y, side)`` ``a`` and ``b`` meet."""
+    return (a[0] <= b[0] + b[2] and b[0] <= a[0] + a[2]
+            and a[1] <= b[1] + b[2] and b[1] <= a[1] + a[2])
+
+
+def _share_side(a, b) -> bool:
+    """Squares with disjoint interiors share a segment of positive length."""
+    dx = min(a[0] + a[2], b[0] + b[2]) - max(a[0], b[0])
+    dy = min(a[1] + a[2], b[1] + b[2]) - max(a[1], b[1])
+    return (dx == 0 and dy > 0) or (dy == 0 and dx > 0)
+
+
+def balance_ok(a, b, balance: str) -> bool:
+    """The balance rule, read literally: leaves that meet (``corner``) or share a segment
+    (``edge``) differ in side by a factor of at most 2."""
+    near = _touch(a, b) if balance == "corner" else _share_side(a, b)
+    return not near or max(a[2], b[2]) <= 2 * min(a[2], b[2])
+
+
+def window_neighbourhoods(balance: str) -> list:
+    """Every balanced neighbourhood of ``L``: the sets of leaves touching ``L`` of a
+    2:1-balanced quadtree in which ``L`` is a leaf, found by subdividing the window.
+
+    Each window cell is either a leaf or split into its four children, recursively; only
+    cells that touch ``L`` are followed (the others hold no leaf touching ``L``); a cell
+    containing ``L`` must be split, ``L`` itself is a leaf; a cell of side ``SMALLEST``
+    is not split.  Every leaf is checked against ``L`` and every leaf chosen before it
+    with :func:`balance_ok`.  Returns sorted tuples of ``(x, y, side)``."""
+    out = []
+    chosen: list = []
+
+    def grow(pending: list) -> None:
+        if not pending:
+            out.append(tuple(sorted(chosen)))
+            return
+        cell, rest = pending[-1], pending[:-1]
+        if cell == LEAF:
+            grow(rest)
+            return
+        x, y, s = cell
+        holds_leaf = x <= 0 and y <= 0 and x + s >= UNIT and y + s >= UNIT
+        if not holds_leaf and all(balance_ok(cell, c, balance) for c in chosen + [LEAF]):
+            chosen.append(cell)
+            grow(rest)
+            chosen.pop()
+        if s > SMALLEST:
+            h = s // 2
+            kids = [(x, y, h), (x + h, y, h), (x, y + h, h), (x + h, y + h, h)]
+            grow(rest + [k for k in kids if _touch(k, LEAF)])
+
+    grow(list(WINDOW))
+    return out
+
+
+def _corners(q) -> tuple:
+    x, y, s = q
+    return ((x, y), (x + s, y), (x + s, y + s), (x, y + s))
+
+
+def _across(q, side: int, leaves):
+    """Whether side ``side`` (0 bottom, 1 right, 2 top, 3 left) of ``q`` is split (a
+    smaller leaf across it), not split (an equal or larger one), or None (no leaf of
+    ``leaves`` across it)."""
+    x, y, s = q
+    for r in leaves:
+        rx, ry, rs = r
+        if side in (0, 2):
+            line = ry + rs == y if side == 0 else ry == y + s
+            overlap = min(x + s, rx + rs) - max(x, rx)
+        else:
+            line = rx == x + s if side == 1 else rx + rs == x
+            overlap = min(y + s, ry + rs) - max(y, ry)
+        if line and overlap > 0:
+            return rs < s
+    return None
+
+
+def fill_segments(q, split: tuple, diagonal: int) -> list:
+    """The background edges of leaf ``q`` as point pairs: its sides (halved where
+    ``split``), then, when a side is split, spokes from the centre to the corners and to
+    the split sides' midpoints, else the diagonal through corners 0 and 2
+    (``diagonal = 0``) or 1 and 3 (``diagonal = 1``)."""
+    c = _corners(q)
+    x, y, s = q
+    centre = (x + s // 2, y + s // 2)
+    segs = []
+    for j in range(4):
+        a, b = c[j], c[(j + 1) % 4]
+        m = ((a[0] + b[0]) // 2, (a[1] + b[1]) // 2)
+        segs += [(a, m), (m, b)] if split[j] else [(a, b)]
+        if any(split):
+            segs.append((centre, a))
+            if split[j]:
+                segs.append((centre, m))
+    if not any(split):
+        segs.append((c[0], c[2]) if diagonal == 0 else (c[1], c[3]))
+    return segs
+
+
+@lru_cache(maxsize=None)
+def star(q, split: tuple, diagonal, v) -> frozenset:
+    """Edge vectors at ``v`` of the fill of leaf ``q``; ``v`` inside one of its edges
+    would make the triangulation non-conforming, which a balanced quadtree never is."""
+    out = set()
+    for a, b in fill_segments(q, split, diagonal):
+        if v in (a, b):
+            w = b if v == a else a
+            out.add((w[0] - v[0], w[1] - v[1]))
+        elif ((b[0] - a[0]) * (v[1] - a[1]) == (b[1] - a[1]) * (v[0] - a[0])
+              and min(a[0], b[0]) <= v[0] <= max(a[0], b[0])
+              and min(a[1], b[1]) <= v[1] <= max(a[1], b[1])):
+            raise ValueError(f"enumeration: {v} inside the edge {a}-{b}")
+    return frozenset(out)
+
+
+@lru_cache(maxsize=None)
+def fills(known: tuple) -> tuple:
+    """Every fill ``(split flags, diagonal or None)`` of a leaf whose sides have the
+    ``known`` statuses (True split, False not, None unknown): a side of unknown status
+    may be split or not, and an unsplit leaf has either diagonal."""
+    out = []
+    for free in itertools.product((False, True), repeat=known.count(None)):
+        it = iter(free)
+        split = tuple(k if k is not None else next(it) for k in known)
+        out += [(split, d) for d in ((None,) if any(split) else (0, 1))]
+    return tuple(out)
+
+
+def right_triangle(pts) -> tuple:
+    """The three points ordered counter-clockwise with the right angle first."""
+    for r in range(3):
+        a, b, c = pts[r], pts[(r + 1) % 3], pts[(r + 2) % 3]
+        if (b[0] - a[0]) * (c[0] - a[0]) + (b[1] - a[1]) * (c[1] - a[1]) == 0:
+            if (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]) < 0:
+                b, c = c, b
+            return (a, b, c)
+    raise ValueError(f"enumeration: {pts} has no right angle")
+
+
+def leaf_triangles(q, split: tuple, diagonal) -> list:
+    """The background triangles of leaf ``q`` (the fill's faces), normalised."""
+    c = _corners(q)
+    x, y, s = q
+    centre = (x + s // 2, y + s // 2)
+    if not any(split):
+        d = (0, 2) if diagonal == 0 else (1, 3)
+        others = [k for k in range(4) if k not in d]
+        return [right_triangle((c[d[0]], c[d[1]], c[k])) for k in others]
+    out = []
+    for j in range(4):
+        a, b = c[j], c[(j + 1) % 4]
+        if split[j]:
+            m = ((a[0] + b[0]) // 2, (a[1] + b[1]) // 2)
+            out += [right_triangle((m, b, centre)), right_triangle((m, centre, a))]
+        else:
+            out.append(right_triangle((centre, a, b)))
+    return out
+
+
+def rotate(config) -> tuple:
+    """A configuration turned a quarter turn counter-clockwise about ``L``'s centre: a
+    rotation keeps the triangle counter-clockwise with its right angle first, so it maps
+    the stencil's output to the stencil's output (a reflection would swap the acute
+    vertices and so the diagonal of the ``+`` at the right angle)."""
+    tri, edges = config
+    return (tuple((UNIT - p[1], p[0]) for p in tri),
+            tuple(tuple(sorted((-e[1], e[0]) for e in es)) for es in edges))
+
+
+def canonical(config) -> tuple:
+    """The smallest of the four rotations of ``(triangle, edges)`` (integer lattice).
+    No rotation but the identity maps a triangle's vertex tuple to itself, so the
+    smallest rotated triangle decides; only its edges are rotated."""
+    tri = config[0]
+    turns, best = 0, tri
+    for k in range(1, 4):
+        tri = tuple((UNIT - p[1], p[0]) for p in tri)
+        if tri < best:
+            turns, best = k, tri
+    out = config
+    for _ in range(turns):
+        out = rotate(out)
+    return out
+
+
+def _describe(fill) -> str:
+    split, d = fill
+    if any(split):
+        return "centre, split sides " + "".join("BRTL"[j] for j in range(4) if split[j])
+    return "diagonal " + ("lower-left to upper-right" if d == 0 else "lower-right to upper-left")
+
+
+def _configurations_of(patch, found: dict, memo: set, raw: set) -> None:
+    """Add every configuration of the neighbourhood ``patch`` to ``found`` (canonical
+    configuration -> how one arises)."""
+    known = list(patch) + [LEAF]
+    status = {q: tuple(_across(q, j, known) for j in range(4)) for q in known}
+    for lsplit, ldiag in fills(status[LEAF]):
+        for tri in leaf_triangles(LEAF, lsplit, ldiag):
+            base = tuple(star(LEAF, lsplit, ldiag, v) for v in tri)
+            options = []
+            for q in patch:
+                if not any(q[0] <= v[0] <= q[0] + q[2] and q[1] <= v[1] <= q[1] + q[2]
+                           for v in tri):
+                    continue
+                by_contribution: dict = {}
+                for f in fills(status[q]):
+                    by_contribution.setdefault(tuple(star(q, *f, v) for v in tri), (q, f))
+                options.append(by_contribution)
+            key = (tri, base, tuple(sorted(tuple(sorted(o)) for o in options)))
+            if key in memo:
+                continue
+            memo.add(key)
+            for choice in itertools.product(*(list(o.items()) for o in options)):
+                stars = [set(b) for b in base]
+                for contribution, _ in choice:
+                    for i in range(3):
+                        stars[i] |= contribution[i]
+                config = (tri, tuple(tuple(sorted(s)) for s in stars))
+                if config in raw:
+                    continue
+                raw.add(config)
+                config = canonical(config)
+                if config not in found:
+                    found[config] = (patch, (lsplit, ldiag), tri, [w for _, w in choice])
+
+
+@dataclass(frozen=True)
+class Enumeration:
+    """The checker's own enumeration for one balance mode."""
+    balance: str
+    neighbourhoods: int
+    configurations: dict       # canonical configuration -> a witness of how it arises, sorted
+    nanoseconds: int           # wall time of the enumeration (reported, never compared)
+
+
+_ENUMERATIONS: dict = {}
+
+
+def own_enumeration(balance: str) -> Enumeration:
+    """Every configuration of every balanced quadtree under ``balance``, canonical under
+    the four rotations (the argument is in the module docstring, *Completeness*);
+    computed once per process."""
+    if balance not in _ENUMERATIONS:
+        _ENUMERATIONS[balance] = _enumerate(balance)
+    return _ENUMERATIONS[balance]
+
+
+def _enumerate(balance: str) -> Enumeration:
+    start = time.perf_counter_ns()
+    patches = window_neighbourhoods(balance)
+    found: dict = {}
+    memo: set = set()
+    raw: set = set()
+    for patch in patches:
+        _configurations_of(patch, found, memo, raw)
+    found = dict(sorted(found.items()))
+    return Enumeration(balance, len(patches), found, time.perf_counter_ns() - start)
+
+
+def _leaf_units(p) -> list:
+    return [fmt(Fraction(p[0], UNIT)), fmt(Fraction(p[1], UNIT))]
+
+
+def config_strings(config) -> dict:
+    """A lattice configuration in the certificate's JSON form (leaf units)."""
+    tri, edges = config
+    return {"triangle": [_leaf_units(p) for p in tri],
+            "edges": [[_leaf_units(e) for e in es] for es in edges]}
+
+
+def witness_text(witness) -> str:
+    """A small balanced neighbourhood producing a configuration, in leaf units."""
+    patch, lfill, tri, chosen = witness
+    leaves = ", ".join(f"[{show(Fraction(x, UNIT))}, {show(Fraction(y, UNIT))}] side "
+                       f"{show(Fraction(s, UNIT))}" for x, y, s in patch)
+    states = "; ".join(f"leaf at [{show(Fraction(q[0], UNIT))}, {show(Fraction(q[1], UNIT))}]"
+                       f": {_describe(f)}" for q, f in chosen)
+    return (f"leaf L = [0, 1]^2 ({_describe(lfill)}), triangle "
+            f"{[_leaf_units(p) for p in tri]}, leaves touching L: {leaves}"
+            + (f"; {states}" if states else ""))
+
+
+def lattice_configuration(c: Config):
+    """A certificate configuration on the checker's lattice, canonical; None when a
+    coordinate is not a multiple of ``1 / UNIT`` (then it is no configuration of ours)."""
+    return _lattice_configuration(c.triangle, c.edges)
+
+
+@lru_cache(maxsize=None)
+def _lattice_configuration(triangle: tuple, edges: tuple):
+    scaled = []
+    for p in triangle + tuple(e for es in edges for e in es):
+        x, y = p[0] * UNIT, p[1] * UNIT
+        if x.denominator != 1 or y.denominator != 1:
+            return None
+        scaled.append((int(x), int(y)))
+    tri = tuple(scaled[:3])
+    stars, k = [], 3
+    for es in edges:
+        stars.append(tuple(sorted(scaled[k:k + len(es)])))
+        k += len(es)
+    return canonical((tri, tuple(stars)))
+
+
+def check_complete(configurations: list, balance: str) -> int:
+    """Every configuration of the checker's own enumeration for ``balance`` is one of
+    ``configurations`` (up to the four rotations); raise ConfigurationMissing naming the
+    first missing one and a neighbourhood that produces it.  Returns the number of
+    listed configurations that the enumeration does not produce (allowed: they only
+    make the statement stronger)."""
+    enum = own_enumeration(balance)
+    listed = {lattice_configuration(c) for c in configurations}
+    for config, witness in enum.configurations.items():
+        if config not in listed:
+            strs = config_strings(config)
+            raise ConfigurationMissing(
+                f"configuration C{short_hash(strs)} {json.dumps(strs, separators=(',', ':'))} "
+                f"(balance {balance}) is not in the certificate; it arises from: "
+                f"{witness_text(witness)}")
+    return len(listed - set(enum.configurations))
+
+
 @dataclass(frozen=True)
 class Summary:
     sha256: str
@@ -785,16 +1220,22 @@ class Summary:
     cases: int
     degrees: Fraction
     min_angle: tuple
+    balance: str = ""
+    derived: int | None = None     # configurations of the checker's own enumeration
+    extra: int | None = None       # listed configurations it does not produce
 
 
-def check_certificate(obj) -> Summary:
+def check_certificate(obj, complete: bool = True) -> Summary:
     """Check every claim of a certificate (the parsed JSON); raise a CheckError naming
-    the first that fails, else return what was verified."""
+    the first that fails, else return what was verified.  ``complete=False`` skips the
+    completeness check (claim 7), for certificates that list only some configurations."""
     cert = parse(obj)
     if not cert.configurations or not cert.cases:
         raise ClaimFailed("the certificate lists no configurations or no cases")
     if not 0 < cert.alpha < Fraction(1, 2):
         raise ClaimFailed(f"model: alpha = {fmt(cert.alpha)} is not in (0, 1/2)")
+    balance = cert.raw["model"]["balance"]
+    extra = check_complete(cert.configurations, balance) if complete else None
     grid = Grid(cert)
     index = index_cases(cert, grid)
     table = {s: stencil(s, cert.keep_all_zero) for s in PATTERNS
@@ -823,31 +1264,48 @@ def check_certificate(obj) -> Summary:
         raise ClaimFailed(f"threshold: tangent {fmt(cert.t)} is not shown to be >= "
                           f"tan({show(cert.theta)} deg)")
     sha = check_counts_and_hash(cert)
-    return Summary(sha, len(cert.configurations), len(cert.cases), cert.theta, cert.min_angle)
+    derived = None if extra is None else len(own_enumeration(balance).configurations)
+    return Summary(sha, len(cert.configurations), len(cert.cases), cert.theta, cert.min_angle,
+                   balance, derived, extra)
 
 
-def check_file(path: str) -> Summary:
-    return check_certificate(load(path))
+def check_file(path: str, complete: bool = True) -> Summary:
+    return check_certificate(load(path), complete)
 
 
 def report(path: str, s: Summary) -> str:
+    if s.derived is None:
+        tail = "; completeness NOT checked (--listed-only)"
+    else:
+        tail = (f"; complete: all {s.derived} configurations of the checker's own "
+                f"enumeration (balance {s.balance}) are listed, {s.extra} listed ones extra")
     return (f"VERIFIED {path} sha256 {s.sha256}: {s.configurations} configurations, "
             f"{s.cases} cases, min angle >= {show(s.degrees)} deg "
-            f"(smallest angle in [{show(s.min_angle[0])}, {show(s.min_angle[1])}])")
+            f"(smallest angle in [{show(s.min_angle[0])}, {show(s.min_angle[1])}]){tail}")
+
+
+def enumeration_line(e: Enumeration) -> str:
+    return (f"ENUMERATED balance {e.balance}: {e.neighbourhoods} neighbourhoods, "
+            f"{len(e.configurations)} configurations (4 rotations) in "
+            f"{e.nanoseconds // 10 ** 9}.{e.nanoseconds // 10 ** 7 % 100:02d} s")
 
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(
         prog="check.py", description="Re-verify minimum-angle proof certificates exactly.")
     parser.add_argument("certificates", nargs="+", metavar="CERTIFICATE.json")
+    parser.add_argument("--listed-only", action="store_true",
+                        help="check the listed configurations only, not that the list is "
+                             "complete (for partial certificates; the output says so)")
     try:
         args = parser.parse_args(argv)
     except SystemExit as exc:  # argparse has printed the usage message or the help
         return 0 if exc.code in (0, None) else 2
     status = 0
+    shown = set(_ENUMERATIONS)
     for path in args.certificates:
         try:
-            summary = check_file(path)
+            summary = check_file(path, not args.listed_only)
         except FormatError as exc:
             print(f"ERROR {path}: {exc}")
             status = 2
@@ -859,6 +1317,9 @@ def main(argv=None) -> int:
             status = 2
         else:
             print(report(path, summary))
+        for balance in sorted(set(_ENUMERATIONS) - shown):
+            print(enumeration_line(_ENUMERATIONS[balance]))
+            shown.add(balance)
     return status
 
 

@@ -1,5 +1,6 @@
 """``python -m prover``: ``prove``, ``covers``, ``bound``.  Exit 0 success, 1 a negative
-answer (not covered), 2 bad input."""
+answer (not covered: a configuration not listed under any rotation, or an output
+triangle that is no case of the listed configuration), 2 bad input."""
 from __future__ import annotations
 
 import argparse
@@ -20,6 +21,7 @@ def _cmd_prove(args) -> int:
 
 def _cmd_covers(args) -> int:
     from .covers import Coverage, CoversInputError, parse
+    from .lattice import UNIT
     from .pipeline import enumeration
     try:
         text = Path(args.file).read_text()
@@ -36,9 +38,19 @@ def _cmd_covers(args) -> int:
     except CoversInputError as e:
         raise UsageError(f"{args.file}: {e}") from None
     cov = Coverage(enumeration(args.balance)[0])
-    missing = [(n, item) for n, (item, c) in enumerate(zip(data, configs)) if not cov.covered(c)]
-    for n, item in missing:
-        print(f"uncovered configuration {n}: {json.dumps(item)}")
+    missing = []
+    for n, (item, c) in enumerate(zip(data, configs)):
+        found = cov.match(c)
+        if found is None:
+            print(f"uncovered configuration {n}: {json.dumps(item)}")
+            missing.append(n)
+            continue
+        bad = cov.missing_triangles(c, *found)
+        if bad:
+            print(f"uncovered configuration {n}: {len(bad)} output triangle(s) are no case "
+                  f"of the enumerated configuration it matches, e.g. {bad[0]} (lattice "
+                  f"units, leaf side {UNIT}): {json.dumps(item)}")
+            missing.append(n)
     print(f"{len(configs) - len(missing)} of {len(configs)} configurations covered "
           f"(balance {args.balance})")
     return 1 if missing else 0

@@ -1,19 +1,26 @@
 """Is a given local configuration covered by the enumeration?
 
 Input (the ``covers`` format): ``{"triangle": [[x, y] x3], "edges": [[[dx, dy], ...] x3]}``
-in units where the triangle's leaf is ``[0, 1]^2``, in any of the square's eight
-orientations and any vertex order.  A configuration is covered when, under one symmetry,
-its triangle is an enumerated triangle and the edges at each vertex are a subset of that
-enumerated configuration's edges (a subset arises at the border of the quadtree's root,
-where a vertex has fewer neighbours; every case it produces is a case of the superset).
+in units where the triangle's leaf is ``[0, 1]^2``, in any of the square's orientations
+and any vertex order.  A configuration is covered when, under one rotation (the
+symmetries that commute with the stencil; a reflection would change the quadrilateral
+rule's diagonal), its triangle is an enumerated triangle and the edges at each vertex
+are a subset of that enumerated configuration's edges (a subset arises at the border of
+the quadtree's root, where a vertex has fewer neighbours), **and** every output triangle
+the stencil makes of it, under every sign pattern and every choice of warp edge, rotated
+the same way, is literally a case of that enumerated configuration: the same vertex
+descriptors, hence the same segments, so the real output triangle is a point of that
+case's box of positions.
 """
 from __future__ import annotations
 
 from collections import defaultdict
 from fractions import Fraction
 
+from .cases import canonical_rotation, case_keys
 from .enumeration import Configuration
-from .lattice import SYMMETRIES, UNIT
+from .lattice import ROTATIONS, UNIT, apply_point, apply_vector, det
+from .stencils import PATTERNS
 
 
 class CoversInputError(ValueError):
@@ -71,6 +78,26 @@ def parse(item, n: int = 0) -> Configuration:
     return Configuration(tuple(pts), tuple(stars))
 
 
+def rotated_key(key, sym):
+    """A case key moved by the symmetry ``sym``: a rotation keeps the orientation, so
+    only the cyclic order is re-canonicalised; a reflection also reverses the order."""
+    out = []
+    for d in key:
+        if d[0] == "fixed":
+            out.append(("fixed", apply_point(sym, d[1])))
+        elif d[0] == "warp":
+            out.append(("warp", apply_point(sym, d[1]), apply_vector(sym, d[2])))
+        else:
+            out.append(("cut", apply_point(sym, d[1]), apply_point(sym, d[2])))
+    return canonical_rotation(out if det(sym) > 0 else out[::-1])
+
+
+def output_cases(config: Configuration) -> set:
+    """Every case key of ``config`` over all 27 sign patterns (all-zero kept, which
+    only adds cases)."""
+    return {k for s in PATTERNS for k in case_keys(config, s, True)}
+
+
 class Coverage:
     """Index of an enumeration for exact and subset look-ups."""
 
@@ -80,12 +107,26 @@ class Coverage:
         for c in configs:
             self.by_triangle[c.triangle].append(c)
 
-    def covered(self, config: Configuration) -> bool:
-        if config.canonical() in self.exact:
-            return True
-        for sym in SYMMETRIES:
+    def match(self, config: Configuration, symmetries=ROTATIONS):
+        """``(symmetry, enumerated configuration)`` whose stars contain ``config``'s
+        image, or None."""
+        for sym in symmetries:
             t = config.transformed(sym)
+            if t in self.exact:
+                return sym, t
             for c in self.by_triangle.get(t.triangle, ()):
                 if all(set(a) <= set(b) for a, b in zip(t.edges, c.edges)):
-                    return True
-        return False
+                    return sym, c
+        return None
+
+    @staticmethod
+    def missing_triangles(config: Configuration, sym, listed: Configuration) -> list:
+        """Output triangles of ``config`` (as case keys in its own frame) whose image
+        under ``sym`` is not a case of ``listed``."""
+        have = output_cases(listed)
+        return sorted(k for k in output_cases(config) if rotated_key(k, sym) not in have)
+
+    def covered(self, config: Configuration) -> bool:
+        """Listed under a rotation, and every output triangle is one of its cases."""
+        found = self.match(config)
+        return found is not None and not self.missing_triangles(config, *found)

@@ -9,7 +9,9 @@ Enumeration: every balanced neighbourhood of ``L`` (``neighbourhood.py``), every
 state of ``L`` and of each neighbour touching a vertex of the triangle (``fill.py``),
 every triangle of ``L``.  Neighbours contribute independently, so the stars at the three
 vertices are the unions of per-neighbour contributions over the product of their states.
-Configurations are canonicalised under the eight symmetries of the square.
+Configurations are canonicalised under the four rotations of the square, the symmetries
+that commute with the stencil (``lattice.ROTATIONS``): every output triangle of a real
+configuration is then, rotated, literally an output triangle of a listed one.
 """
 from __future__ import annotations
 
@@ -18,7 +20,7 @@ from collections import Counter
 from dataclasses import dataclass
 
 from . import fill
-from .lattice import SYMMETRIES, UNIT, apply_point, apply_vector, det
+from .lattice import ROTATIONS, UNIT, apply_point, apply_vector, det
 from .neighbourhood import LEAF, Square, neighbourhoods
 
 
@@ -39,7 +41,9 @@ class Configuration:
         return Configuration(tuple(tri), tuple(eds))
 
     def canonical(self) -> "Configuration":
-        return min(self.transformed(s) for s in SYMMETRIES)
+        """The smallest image under the rotations (not the reflections: they do not
+        commute with the stencil's quadrilateral rule)."""
+        return min(self.transformed(s) for s in ROTATIONS)
 
     @property
     def kind(self) -> str:

@@ -25,6 +25,15 @@ SYMMETRIES: tuple[tuple[int, int, int, int], ...] = (
 )
 
 
+#: The four rotations (the symmetries with ``det = +1``).  They are the symmetries that
+#: commute with the stencil: a rotation keeps a triangle counter-clockwise with its
+#: right angle first, so it maps the stencil's output to the output of the image.  A
+#: reflection swaps the two acute vertices, and the quadrilateral rule for ``+`` at the
+#: right angle ("join the vertex after it to the cut point of the edge from the vertex
+#: before it") becomes the other diagonal: reflections do not commute with the stencil.
+ROTATIONS: tuple[tuple[int, int, int, int], ...] = SYMMETRIES[:4]
+
+
 def apply_vector(sym, v):
     """Image of the vector ``v`` under the linear part of ``sym``."""
     a, b, c, d = sym

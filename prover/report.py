@@ -100,6 +100,40 @@ def draw_search(path: Path, run):
     _save(fig, path)
 
 
+def load_checker():
+    """``certificates/check.py`` as a module (the report quotes its own enumeration)."""
+    import importlib.util
+    import sys
+    name = "certificate_check"
+    if name not in sys.modules:
+        path = Path(__file__).resolve().parent.parent / "certificates" / "check.py"
+        spec = importlib.util.spec_from_file_location(name, path)
+        mod = importlib.util.module_from_spec(spec)
+        sys.modules[name] = mod          # its dataclasses look their module up
+        spec.loader.exec_module(mod)
+    return sys.modules[name]
+
+
+def compare_enumerations(mode: str) -> dict:
+    """The prover's and the checker's enumerations of one balance mode, side by side:
+    sizes, the prover's size under all eight symmetries (the former canonical form), and
+    the configurations only one of them finds."""
+    from .enumeration import Configuration
+    from .lattice import SYMMETRIES
+    from .pipeline import enumeration
+    check = load_checker()
+    configs = enumeration(mode)[0]
+    own = check.own_enumeration(mode)
+    prover = {check.canonical((c.triangle, c.edges)) for c in configs}
+    checker = set(own.configurations)
+    eight = {min(c.transformed(s) for s in SYMMETRIES) for c in configs}
+    return {"prover": len(configs), "prover_8": len(eight), "checker": len(checker),
+            "checker_neighbourhoods": own.neighbourhoods, "seconds": own.nanoseconds / 1e9,
+            "both": len(prover & checker),
+            "prover_only": sorted(Configuration(*c) for c in prover - checker),
+            "checker_only": sorted(Configuration(*c) for c in checker - prover)}
+
+
 def write_report(run, outdir: Path):
     from .pipeline import PAPER_ALPHA, certificate_name, policy_name
     figs = outdir / "figures"
@@ -165,7 +199,9 @@ def write_report(run, outdir: Path):
     w("The leaf L is the unit square; its neighbourhood (every leaf touching it) is found "
       "by tiling a ring of probe points with aligned dyadic squares and keeping the "
       "balanced tilings; then every fill state of L and of each neighbour touching a "
-      "vertex of the triangle. Canonicalised under the 8 symmetries of the square. The "
+      "vertex of the triangle. Canonicalised under the 4 rotations of the square, the "
+      "symmetries that commute with the stencil (a reflection swaps the acute vertices "
+      "and so the quadrilateral rule's diagonal for + at the right angle). The "
       "completeness argument is in `docs/enumeration.md`.\n")
     w("| balance | neighbourhoods | configurations | leg | side | half | cases (drop) | cases (keep) |")
     w("|---|---|---|---|---|---|---|---|")
@@ -179,6 +215,32 @@ def write_report(run, outdir: Path):
     w("\nKinds: `leg` = half of an unsplit leaf (legs are leaf sides), `side` = hypotenuse "
       "is an unsplit side of a split leaf, `half` = legs are half sides (next to a split "
       "side).\n")
+    w("### Two independent enumerations\n")
+    w("`certificates/check.py` derives the configurations again, from the balance mode "
+      "alone, by its own method (every 2:1-balanced subdivision of a window of four "
+      "aligned cells of side 4 around L, each cell a leaf or split, only cells touching L "
+      "followed; fills built as edge sets from the template rule), and fails a "
+      "certificate that misses one. Side by side (4 rotations; the prover's count under "
+      "all 8 symmetries of the square, its former canonical form, for reference):\n")
+    w("| balance | prover: neighbourhoods | prover: configurations | prover, 8 symmetries "
+      "| checker: neighbourhoods | checker: configurations | in both | prover only "
+      "(the checker finds them unrealisable) | checker only (missing: FAILED) |")
+    w("|---|---|---|---|---|---|---|---|---|")
+    comparisons = {mode: compare_enumerations(mode) for mode in BALANCE_MODES}
+    for mode, cmp in comparisons.items():
+        w(f"| {mode} | {run.stats[mode]['neighbourhoods']} | {cmp['prover']} | "
+          f"{cmp['prover_8']} | {cmp['checker_neighbourhoods']} | {cmp['checker']} | "
+          f"{cmp['both']} | {len(cmp['prover_only'])} | {len(cmp['checker_only'])} |")
+    for mode, cmp in comparisons.items():
+        for name in ("prover_only", "checker_only"):
+            for c in cmp[name][:5]:
+                w(f"* {mode}, {name.replace('_', ' ')}: `{c}`")
+    w("\nBoth methods over-approximate in the same one way (the state of a neighbour "
+      "whose far sides no known leaf decides is free), and they find exactly the same "
+      "configurations: none is reported unrealisable by one and produced by the other.\n"
+      if all(not cmp["prover_only"] and not cmp["checker_only"]
+             for cmp in comparisons.values()) else
+      "\nThe configurations above are those where the two methods differ.\n")
     w("## The endpoint lemma\n")
     w("Stated and proved in `docs/endpoint-lemma.md`. Each output vertex moves affinely "
       "along its own segment with its own parameter s_k in [0, 1]. The orientation "
@@ -228,7 +290,10 @@ def write_report(run, outdir: Path):
       "that shares no code with the prover: it re-derives the stencil output of every "
       "sign pattern of every configuration, the segments from alpha, the lemma's hypothesis "
       "per case, every angle test at every endpoint combination in exact rationals, the "
-      "tangent threshold with rational series for arctan and pi, and the hashes.")
+      "tangent threshold with rational series for arctan and pi, and the hashes; and it "
+      "enumerates every configuration of the certificate's balance mode itself (above) and "
+      "fails the certificate if one is missing. What stays assumed is the model: that the "
+      "mesher puts every output vertex on the stated segments.")
     w("2. `python -m prover covers FILE.json` tells whether local configurations (for "
       "example exported from a real mesh by `python -m mesher configs`) are covered.")
     w("3. The test suite meshes random domains and checks every configuration is covered "
