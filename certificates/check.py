@@ -754,6 +754,11 @@ def configuration_cases(c: Config, table: dict, index: dict, grid: Grid) -> set:
     return found
 
 
+#: Covering answers of earlier certificates, by their exact case index and sign
+#: patterns: certificates at several alphas of one enumeration share them.
+_COVERING: dict = {}
+
+
 @lru_cache(maxsize=None)
 def configuration_keys(Ts: tuple, Es: tuple, patterns: tuple) -> tuple:
     """Every ``(sign pattern, case key)`` of the triangle ``Ts`` with the edges ``Es``
@@ -1176,33 +1181,26 @@ def witness_text(witness) -> str:
 def lattice_configuration(c: Config):
     """A certificate configuration on the checker's lattice, canonical; None when a
     coordinate is not a multiple of ``1 / UNIT`` (then it is no configuration of ours)."""
-    return _lattice_configuration(c.triangle, c.edges)
-
-
-@lru_cache(maxsize=None)
-def _lattice_configuration(triangle: tuple, edges: tuple):
     scaled = []
-    for p in triangle + tuple(e for es in edges for e in es):
-        x, y = p[0] * UNIT, p[1] * UNIT
-        if x.denominator != 1 or y.denominator != 1:
+    for p in c.triangle + tuple(e for es in c.edges for e in es):
+        x, y = p[0].numerator * UNIT, p[1].numerator * UNIT
+        if x % p[0].denominator or y % p[1].denominator:
             return None
-        scaled.append((int(x), int(y)))
-    tri = tuple(scaled[:3])
+        scaled.append((x // p[0].denominator, y // p[1].denominator))
     stars, k = [], 3
-    for es in edges:
+    for es in c.edges:
         stars.append(tuple(sorted(scaled[k:k + len(es)])))
         k += len(es)
-    return canonical((tri, tuple(stars)))
+    return canonical((tuple(scaled[:3]), tuple(stars)))
 
 
-def check_complete(configurations: list, balance: str) -> int:
-    """Every configuration of the checker's own enumeration for ``balance`` is one of
-    ``configurations`` (up to the four rotations); raise ConfigurationMissing naming the
-    first missing one and a neighbourhood that produces it.  Returns the number of
-    listed configurations that the enumeration does not produce (allowed: they only
-    make the statement stronger)."""
+def check_complete(listed: set, balance: str) -> int:
+    """Every configuration of the checker's own enumeration for ``balance`` is in
+    ``listed`` (the certificate's configurations by :func:`lattice_configuration`, so up
+    to the four rotations); raise ConfigurationMissing naming the first missing one and a
+    neighbourhood that produces it.  Returns the number of listed configurations that
+    the enumeration does not produce (allowed: they only make the statement stronger)."""
     enum = own_enumeration(balance)
-    listed = {lattice_configuration(c) for c in configurations}
     for config, witness in enum.configurations.items():
         if config not in listed:
             strs = config_strings(config)
@@ -1210,7 +1208,7 @@ def check_complete(configurations: list, balance: str) -> int:
                 f"configuration C{short_hash(strs)} {json.dumps(strs, separators=(',', ':'))} "
                 f"(balance {balance}) is not in the certificate; it arises from: "
                 f"{witness_text(witness)}")
-    return len(listed - set(enum.configurations))
+    return len(listed - enum.configurations.keys())
 
 
 @dataclass(frozen=True)
@@ -1235,12 +1233,16 @@ def check_certificate(obj, complete: bool = True) -> Summary:
     if not 0 < cert.alpha < Fraction(1, 2):
         raise ClaimFailed(f"model: alpha = {fmt(cert.alpha)} is not in (0, 1/2)")
     balance = cert.raw["model"]["balance"]
-    extra = check_complete(cert.configurations, balance) if complete else None
+    extra = None
+    if complete:
+        extra = check_complete({lattice_configuration(c) for c in cert.configurations}, balance)
     grid = Grid(cert)
     index = index_cases(cert, grid)
     table = {s: stencil(s, cert.keep_all_zero) for s in PATTERNS
              if cert.keep_all_zero or s != (0, 0, 0)}
     found, used, ids = [], set(), set()
+    shared = _COVERING.setdefault((tuple(sorted(index.items(), key=lambda kv: kv[1])),
+                                   tuple(sorted(table))), {})
     for c in cert.configurations:
         if c.id != "C" + short_hash(c.raw):
             raise IdMismatch(f"configuration {c.id}: id is not the hash of its triangle "
@@ -1249,7 +1251,10 @@ def check_certificate(obj, complete: bool = True) -> Summary:
             raise Duplicated(f"configuration {c.id} appears twice")
         ids.add(c.id)
         check_geometry(c, grid)
-        f = configuration_cases(c, table, index, grid)
+        content = (c.triangle, c.edges)
+        if content not in shared:   # same case keys in the same order: same answer
+            shared[content] = configuration_cases(c, table, index, grid)
+        f = shared[content]
         if len(f) != c.cases:
             raise CountMismatch(f"configuration {c.id}: produces {len(f)} cases, states "
                                 f"{c.cases}")

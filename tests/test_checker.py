@@ -7,8 +7,10 @@ directory, which must be rejected with a message naming what was changed.
 
 Tampered copies are made from a *trimmed* certificate: the committed one restricted to
 its ``leg`` configurations and the cases they use, with counts, limiting cases and hash
-recomputed.  It is a smaller valid certificate in its own right, so each test changes
-exactly one thing on a baseline that verifies.
+recomputed.  It is a smaller certificate valid for the configurations it lists (checked
+with ``--listed-only``: it is, rightly, not complete), so each test changes exactly one
+thing on a baseline that verifies.  Completeness is tested on the whole certificates:
+configurations removed one at a time are rejected and named.
 """
 from __future__ import annotations
 
@@ -44,11 +46,12 @@ def rehash(cert: dict) -> dict:
     return cert
 
 
-def run(tmp_path, cert, capsys, name="cert.json"):
-    """Write ``cert`` (a dict, or raw text) and run the checker's main on it."""
+def run(tmp_path, cert, capsys, name="cert.json", listed_only=True):
+    """Write ``cert`` (a dict, or raw text) and run the checker's main on it (by default
+    on the listed configurations only: the trimmed baseline is not complete)."""
     path = tmp_path / name
     path.write_text(cert if isinstance(cert, str) else json.dumps(cert))
-    code = check.main([str(path)])
+    code = check.main([str(path)] + (["--listed-only"] if listed_only else []))
     return code, capsys.readouterr().out
 
 
@@ -102,7 +105,7 @@ def fails(cert, kind, *names, recompute=True):
     if recompute:
         rehash(cert)
     with pytest.raises(kind) as info:
-        check.check_certificate(cert)
+        check.check_certificate(cert, complete=False)
     for name in names:
         assert name in str(info.value), str(info.value)
     return str(info.value)
@@ -315,11 +318,18 @@ def test_stencil_tiles_the_inside_polygon(signs):
 def test_real_certificate_verified(capsys):
     path = CERTIFICATES[0]
     assert check.main([str(path)]) == 0
-    out = capsys.readouterr().out.strip()
+    first, *rest = capsys.readouterr().out.strip().splitlines()
     cert = json.loads(path.read_text())
-    assert out.startswith(f"VERIFIED {path} sha256 {cert['sha256']}")
-    assert f"{len(cert['configurations'])} configurations, {len(cert['cases'])} cases" in out
-    assert "min angle >= " in out and out.count("\n") == 0
+    assert first.startswith(f"VERIFIED {path} sha256 {cert['sha256']}")
+    assert f"{len(cert['configurations'])} configurations, {len(cert['cases'])} cases" in first
+    assert "min angle >= " in first
+    balance = cert["model"]["balance"]
+    derived = len(check.own_enumeration(balance).configurations)
+    assert (f"complete: all {derived} configurations of the checker's own enumeration "
+            f"(balance {balance}) are listed, 0 listed ones extra") in first
+    # the enumeration's line, with its time, once per process and balance mode
+    assert all(line.startswith(f"ENUMERATED balance {balance}: ") for line in rest)
+    assert len(rest) <= 1
 
 
 def test_trimmed_baseline_verifies(base, tmp_path, capsys):
@@ -498,7 +508,7 @@ def test_only_the_hash_guards_the_words(base):
     base["statement"] = base["statement"] + " (edited)"
     fails(base, check.HashMismatch, "SHA-256", recompute=False)
     rehash(base)
-    check.check_certificate(base)
+    check.check_certificate(base, complete=False)
 
 
 def test_enumeration_counts(base):
@@ -542,10 +552,12 @@ def test_exit_1_names_the_file_and_mixed_runs(tmp_path, capsys, base):
     bad["cases"].pop(0)
     bad_path = tmp_path / "bad.json"
     bad_path.write_text(json.dumps(rehash(bad)))
-    assert check.main([str(good), str(bad_path)]) == 1
+    assert check.main([str(good), str(bad_path), "--listed-only"]) == 1
     lines = capsys.readouterr().out.splitlines()
     assert lines[0].startswith(f"VERIFIED {good}") and lines[1].startswith(f"FAILED {bad_path}: ")
-    assert check.main([str(good), str(bad_path), str(tmp_path / "none.json")]) == 2
+    assert "completeness NOT checked (--listed-only)" in lines[0]
+    assert check.main([str(good), str(bad_path), str(tmp_path / "none.json"),
+                       "--listed-only"]) == 2
 
 
 def _paths(obj, prefix=()):
@@ -575,3 +587,206 @@ def test_random_corruptions_never_verify_and_never_crash(base_text, tmp_path, ca
             c[k] = rng.choice(junk)
         code, out = run(tmp_path, cert, capsys)
         assert code in (1, 2) and out.count("\n") == 1, out
+
+
+# ------------------------------------------------------------------ completeness
+#
+# The checker enumerates every configuration of the certificate's balance mode itself
+# (``own_enumeration``) and fails a certificate that misses one.  These tests work on the
+# whole committed certificates (the trimmed baseline is, rightly, incomplete).
+
+def _committed(balance: str) -> Path:
+    paths = [p for p in CERTIFICATES if p.name.startswith(f"{balance}-")]
+    if not paths:
+        pytest.skip(f"no committed {balance} certificate")
+    return paths[0]                                # the smallest
+
+
+@pytest.fixture(scope="module")
+def full_corner():
+    path = _committed("corner")
+    text = path.read_text()
+    return text, check.parse(json.loads(text))
+
+
+def _producers(parsed) -> dict:
+    """Case position -> the configuration positions that produce it."""
+    grid = check.Grid(parsed)
+    index = check.index_cases(parsed, grid)
+    table = {s: check.stencil(s, parsed.keep_all_zero) for s in check.PATTERNS
+             if parsed.keep_all_zero or s != (0, 0, 0)}
+    by_case: dict = {}
+    for n, c in enumerate(parsed.configurations):
+        for k in check.configuration_cases(c, table, index, grid):
+            by_case.setdefault(k, set()).add(n)
+    return by_case
+
+
+def _shared(parsed, by_case) -> list:
+    """Configurations all of whose cases other configurations also produce (removing one
+    leaves the case list valid: only completeness can tell)."""
+    alone = {next(iter(ns)) for ns in by_case.values() if len(ns) == 1}
+    return [n for n in range(len(parsed.configurations)) if n not in alone]
+
+
+def _listed(parsed) -> set:
+    """The certificate's configurations as the completeness check reads them."""
+    return {check.lattice_configuration(c) for c in parsed.configurations}
+
+
+def test_own_enumeration_matches_the_certificates():
+    """Independent code, same sets: the checker's window subdivision finds as many
+    neighbourhoods as the prover's probe tiling, and exactly the listed configurations."""
+    for balance in ("corner", "edge"):
+        cert = json.loads(_committed(balance).read_text())
+        parsed = check.parse(cert)
+        enum = check.own_enumeration(balance)
+        assert enum.neighbourhoods == cert["enumeration"]["neighbourhoods"]
+        assert len(enum.configurations) == len(parsed.configurations)
+        assert check.check_complete(_listed(parsed), balance) == 0
+        assert enum.nanoseconds > 0
+
+
+def test_every_removed_configuration_is_named(full_corner):
+    """At least 200 configurations removed one at a time: every limiting one, every one
+    whose cases other configurations also produce (the case list stays valid), and a
+    random sample; each is rejected, named by its id, with a neighbourhood producing it.
+    The completeness check reads only the set of listed configurations (as
+    ``check_certificate`` builds it), so counts, cases and hash play no part here; the
+    end-to-end test below recomputes them."""
+    _, parsed = full_corner
+    by_case = _producers(parsed)
+    ids = [c.id for c in parsed.configurations]
+    limiting = [ids.index(i) for i in parsed.limiting_configurations]
+    shared = _shared(parsed, by_case)
+    rng = random.Random(8)
+    picked = sorted(set(limiting) | set(shared[:150])
+                    | set(rng.sample(range(len(ids)), 80)))
+    assert len(picked) >= 200 and set(limiting) <= set(picked) and len(shared) >= 150
+    listed = [check.lattice_configuration(c) for c in parsed.configurations]
+    for n in picked:
+        rest = set(listed[:n] + listed[n + 1:])
+        with pytest.raises(check.ConfigurationMissing) as info:
+            check.check_complete(rest, "corner")
+        msg = str(info.value)
+        assert msg.startswith(f"configuration {ids[n]} "), msg
+        assert "is not in the certificate; it arises from: leaf L = [0, 1]^2" in msg
+
+
+def _remove_honestly(cert: dict, parsed, n: int, by_case: dict) -> dict:
+    """``cert`` without configuration ``n``, as a reviewer would tamper: the cases only it
+    produced dropped, limiting sets, counts, kinds and hash recomputed."""
+    out = copy.deepcopy(cert)
+    gone = out["configurations"].pop(n)
+    lost = {parsed.cases[k].id for k, ns in by_case.items() if ns == {n}}
+    out["cases"] = [k for k in out["cases"] if k["id"] not in lost]
+    bound = out["bound"]
+    bound["limiting_cases"] = [k for k in bound["limiting_cases"] if k not in lost]
+    assert bound["limiting_cases"], "the bound itself would change"
+    bound["limiting_configurations"] = [c for c in bound["limiting_configurations"]
+                                        if c != gone["id"]]
+    enum = out["enumeration"]
+    enum["configurations"] -= 1
+    enum["cases"] = len(out["cases"])
+    enum["by_kind"][gone["kind"]] -= 1
+    return rehash(out)
+
+
+@pytest.mark.slow
+def test_removed_configuration_fails_end_to_end(full_corner, tmp_path, capsys):
+    """The reviewer's tampering through the command line: a limiting configuration and one
+    whose cases others also produce, each removed with everything recomputed: FAILED,
+    named, exit 1.  (Before the checker enumerated, such copies printed VERIFIED.)"""
+    text, parsed = full_corner
+    cert = json.loads(text)
+    by_case = _producers(parsed)
+    ids = [c.id for c in parsed.configurations]
+    shared = _shared(parsed, by_case)
+    for n in (ids.index(parsed.limiting_configurations[0]), shared[len(shared) // 2]):
+        code, out = run(tmp_path, _remove_honestly(cert, parsed, n, by_case), capsys,
+                        listed_only=False)
+        assert code == 1, out
+        assert out.startswith(f"FAILED {tmp_path / 'cert.json'}: configuration {ids[n]} "), out
+        # the same copy, checked on its listed configurations only, verifies: only
+        # completeness catches it
+        code, out = run(tmp_path, _remove_honestly(cert, parsed, n, by_case), capsys)
+        assert code == 0 and out.startswith("VERIFIED"), out
+
+
+def test_the_balance_mode_is_checked(full_corner):
+    """Relabelling corner as edge no longer verifies (edge balance allows more
+    configurations); an edge certificate relabelled corner does, with the configurations
+    only edge balance produces counted as extra: the sets do not coincide."""
+    text, _ = full_corner
+    cert = json.loads(text)
+    cert["model"]["balance"] = "edge"
+    msg = fails_complete(cert, check.ConfigurationMissing,
+                         "(balance edge) is not in the certificate")
+    assert "arises from" in msg
+    edge = check.parse(json.loads(_committed("edge").read_text()))
+    corner = set(check.own_enumeration("corner").configurations)
+    edges = set(check.own_enumeration("edge").configurations)
+    assert corner < edges
+    assert check.check_complete(_listed(edge), "corner") == len(edges - corner) > 0
+
+
+def fails_complete(cert, kind, *names):
+    """Like :func:`fails`, with the completeness check on."""
+    rehash(cert)
+    with pytest.raises(kind) as info:
+        check.check_certificate(cert)
+    for name in names:
+        assert name in str(info.value), str(info.value)
+    return str(info.value)
+
+
+def test_a_reflected_configuration_is_not_its_mirror(full_corner):
+    """Canonical forms use the four rotations only: replacing a configuration by its
+    mirror image (id recomputed) leaves the original missing, because a reflection
+    changes the stencil's diagonal for + at the right angle."""
+    text, parsed = full_corner
+    cert = json.loads(text)
+    n = next(n for n, c in enumerate(cert["configurations"]) if c["kind"] == "leg"
+             and check.lattice_configuration(parsed.configurations[n])
+             != check.lattice_configuration(check.parse_config(_mirrored(c), n)))
+    original = cert["configurations"][n]["id"]
+    cert["configurations"][n] = _mirrored(cert["configurations"][n])
+    fails_complete(cert, check.ConfigurationMissing, f"configuration {original} ")
+
+
+def _mirrored(c: dict) -> dict:
+    """A configuration reflected across the leaf's diagonal ``x = y`` (counter-clockwise
+    order restored: the acute vertices swap), id recomputed."""
+    def swap(p):
+        return [p[1], p[0]]
+    tri = [swap(p) for p in c["triangle"]]
+    edges = [sorted((swap(e) for e in es), key=lambda e: (F(e[0]), F(e[1])))
+             for es in c["edges"]]
+    out = dict(c, triangle=[tri[0], tri[2], tri[1]], edges=[edges[0], edges[2], edges[1]])
+    out["id"] = "C" + check.short_hash({"edges": out["edges"], "triangle": out["triangle"]})
+    return out
+
+
+def test_checker_stencil_is_the_mesher_table():
+    """The checker's stencil is the mesher's own table (vertex slots 0-2, cut slots 3-5),
+    triangle for triangle, up to the cyclic order of each triangle."""
+    from mesher.stencils import TABLE
+
+    def slots(tri):
+        s = [r[1] if r[0] == "v" else 3 + r[1] for r in tri]
+        return min(tuple(s[k:] + s[:k]) for k in range(3))
+
+    for signs in check.PATTERNS:
+        ours = sorted(slots(t) for t in check.stencil(signs, True))
+        theirs = sorted(min(tuple(t[k:] + t[:k]) for k in range(3)) for t in TABLE[signs])
+        assert ours == theirs, signs
+
+
+def test_window_neighbourhoods_are_balanced_and_touch_the_leaf():
+    for balance in ("corner", "edge"):
+        for patch in check.window_neighbourhoods(balance):
+            for a in patch:
+                assert check._touch(a, check.LEAF) and a != check.LEAF
+                assert check.SMALLEST <= a[2] <= 4 * check.UNIT
+                for b in patch:
+                    assert check.balance_ok(a, b, balance)

@@ -11,6 +11,7 @@ configuration ``mesher.configurations`` reports.
 from __future__ import annotations
 
 import json
+from fractions import Fraction as F
 
 import numpy as np
 import pytest
@@ -85,6 +86,165 @@ def test_configurations_of_random_quadtrees_are_enumerated(tree):
         assert 0.0 < m.area() <= 4.0 + 1e-9
     assert m.tree.n_leaves > 1
     assert assert_configurations_covered(m) > 0
+
+
+# ------------------------------------------------ the checker's own enumeration
+
+
+def _checker():
+    """``certificates/check.py`` as a module (shared with the checker's tests)."""
+    import importlib.util
+    import sys
+    from pathlib import Path
+
+    name = "certificate_check"
+    if name not in sys.modules:
+        path = Path(__file__).resolve().parents[1] / "certificates" / "check.py"
+        spec = importlib.util.spec_from_file_location(name, path)
+        mod = importlib.util.module_from_spec(spec)
+        sys.modules[name] = mod
+        spec.loader.exec_module(mod)
+    return sys.modules[name]
+
+
+_CHECKER_INDEX: dict = {}
+
+
+def _checker_index(mode: str) -> dict:
+    """The checker's enumerated configurations of ``mode`` by triangle."""
+    if mode not in _CHECKER_INDEX:
+        index: dict = {}
+        for tri, edges in _checker().own_enumeration(mode).configurations:
+            index.setdefault(tri, []).append(edges)
+        _CHECKER_INDEX[mode] = index
+    return _CHECKER_INDEX[mode]
+
+
+def assert_in_checker_enumeration(m) -> tuple[int, int]:
+    """Every background configuration of ``m`` is, under one rotation, a configuration
+    of the checker's own enumeration for ``m.balance`` (exactly, or with stars that are
+    subsets at the border of the root).  Returns ``(exact, at the border)`` counts."""
+    from prover.covers import parse
+
+    check = _checker()
+    index = _checker_index(m.balance)
+    exact = border = 0
+    for n, item in enumerate(mesher.configurations(m)):
+        c = parse(item, n)                      # lattice integers, right angle first, CCW
+        config = (c.triangle, c.edges)
+        if check.canonical(config) in check.own_enumeration(m.balance).configurations:
+            exact += 1
+            continue
+        for _ in range(4):
+            if any(all(set(a) <= set(b) for a, b in zip(config[1], edges))
+                   for edges in index.get(config[0], ())):
+                border += 1
+                break
+            config = check.rotate(config)
+        else:
+            raise AssertionError(f"not in the checker's {m.balance} enumeration under any "
+                                 f"rotation: {json.dumps(item)}")
+    return exact, border
+
+
+@settings(max_examples=40, suppress_health_check=[HealthCheck.too_slow])
+@given(tree=trees())
+@example(tree=(2 / 256, "edge", ((-1.0, -1.0), (0.5 - 2 / 256, 0.25))))
+@example(tree=(2 / 128, "corner", ((1.0, 1.0), (0.0, 0.0), (-1.0, 1.0))))
+def test_configurations_of_random_quadtrees_are_in_the_checkers_enumeration(tree):
+    """The mesher's own configurations of graded trees (both balance modes) lie in the
+    set the checker derives from the balance rule alone."""
+    h, bal, pts = tree
+    m = MeshCase(EVERYWHERE_INSIDE, h, 0.3, bal, False, pts).run()
+    exact, border = assert_in_checker_enumeration(m)
+    assert exact > 0
+
+
+@settings(max_examples=25, suppress_health_check=[HealthCheck.too_slow])
+@given(case=mesh_cases())
+def test_configurations_of_random_meshes_are_in_the_checkers_enumeration(case):
+    m = case.run()
+    if m is not None:
+        assert sum(assert_in_checker_enumeration(m)) > 0
+
+
+# ---------------------------------------------- output triangles, not only listings
+
+PLUS_AT_THE_RIGHT_ANGLE = (1.0, 0.5)
+
+
+def _reproducer():
+    """The tightness test's background; f = -1 at every vertex but +1 at (1, 0.5): the
+    background triangle ((1, .5), (.5, .5), (1, 0)), right angle at the + vertex, is
+    split by the quadrilateral rule's diagonal for + at the right angle."""
+    from test_tightness import Background
+
+    bg = Background((1.25, 0.25), 0.309017, "corner")
+    values = -np.ones(len(bg.P))
+    values[bg.vid(*PLUS_AT_THE_RIGHT_ANGLE)] = 1.0
+    return bg.mesh(values, False)
+
+
+def test_covers_checks_the_output_triangles_of_the_reproducer():
+    """Every configuration of the reproducer is covered, and covered literally: each
+    output triangle, rotated, is a case of the matched configuration.  Under the former
+    canonical form (all eight symmetries) configurations reached only through a
+    reflection had output triangles that are no case: the check can fail, and did."""
+    from prover.covers import Coverage, parse
+    from prover.lattice import ROTATIONS, SYMMETRIES
+    from prover.pipeline import enumeration
+
+    m = _reproducer()
+    configs = [parse(item, n) for n, item in enumerate(mesher.configurations(m))]
+    listed = enumeration("corner")[0]
+    cov = Coverage(listed)
+    assert all(cov.covered(c) for c in configs)
+    assert all(cov.match(c)[0] in ROTATIONS for c in configs)
+    former = Coverage(sorted({min(c.transformed(s) for s in SYMMETRIES) for c in listed}))
+    misses = [former.missing_triangles(c, *former.match(c, SYMMETRIES)) for c in configs]
+    bad = [k for ks in misses for k in ks]
+    assert bad, "the former canonical form covered every output triangle"
+    # every miss is a (+, -, -) triangle: two cut points and a fixed vertex
+    assert all(sorted(d[0] for d in k) == ["cut", "cut", "fixed"] for k in bad)
+
+
+def _on_segment(p, a, b, tol=1e-12) -> bool:
+    a, b, p = (np.asarray(v, float) for v in (a, b, p))
+    d = b - a
+    if not d.any():
+        return bool(np.abs(p - a).max() <= tol)
+    s = float(np.dot(p - a, d) / np.dot(d, d))
+    return -tol <= s <= 1 + tol and float(np.abs(a + s * d - p).max()) <= tol
+
+
+def test_the_reproducers_real_output_triangles_are_points_of_certified_boxes():
+    """The mesher's actual output triangles of the background triangle ((1, .5), (.5, .5),
+    (1, 0)) of the leaf [0, 1]^2, rotated about the leaf's centre by a rotation only,
+    lie (to 1e-12) on the segments of some case of the committed certificate at this
+    alpha: "every output triangle is a point of a case's box", literally."""
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[1] / "certificates" / "corner-drop-alpha-0.309017.json"
+    cert = json.loads(path.read_text())
+    segs = [[[[float(F(x)) for x in p] for p in v["segment"]] for v in k["vertices"]]
+            for k in cert["cases"]]
+    m = _reproducer()
+    P, BT = np.asarray(m.background_points), np.asarray(m.background_triangles)
+    target = {(1.0, 0.5), (0.5, 0.5), (1.0, 0.0)}
+    t = next(t for t in range(len(BT)) if {tuple(P[v]) for v in BT[t]} == target)
+    outs = [m.points[tri] for tri, src in zip(m.triangles, m.triangle_source) if src == t]
+    assert len(outs) == 2                       # the quadrilateral, split by the rule
+
+    def rotations_about_the_centre(q):
+        for _ in range(4):
+            yield q
+            q = np.stack([1.0 - q[:, 1], q[:, 0]], axis=1)
+
+    for out in outs:
+        hits = [n for n, sg in enumerate(segs) for q in rotations_about_the_centre(out)
+                for r in range(3)
+                if all(_on_segment(q[(r + k) % 3], *sg[k]) for k in range(3))]
+        assert hits, f"output triangle {out.tolist()} is a point of no case's box"
 
 
 def test_corner_balanced_configurations_are_edge_balanced():
