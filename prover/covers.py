@@ -80,7 +80,10 @@ def parse(item, n: int = 0) -> Configuration:
 
 def rotated_key(key, sym):
     """A case key moved by the symmetry ``sym``: a rotation keeps the orientation, so
-    only the cyclic order is re-canonicalised; a reflection also reverses the order."""
+    only the cyclic order is re-canonicalised; a reflection also reverses the order, and
+    with it the direction of every cut edge (a cut is keyed by its edge's endpoints in
+    counter-clockwise order)."""
+    flip = det(sym) < 0
     out = []
     for d in key:
         if d[0] == "fixed":
@@ -88,8 +91,9 @@ def rotated_key(key, sym):
         elif d[0] == "warp":
             out.append(("warp", apply_point(sym, d[1]), apply_vector(sym, d[2])))
         else:
-            out.append(("cut", apply_point(sym, d[1]), apply_point(sym, d[2])))
-    return canonical_rotation(out if det(sym) > 0 else out[::-1])
+            ends = (apply_point(sym, d[1]), apply_point(sym, d[2]))
+            out.append(("cut", *(ends[::-1] if flip else ends)))
+    return canonical_rotation(out[::-1] if flip else out)
 
 
 def output_cases(config: Configuration) -> set:

@@ -204,8 +204,10 @@ def test_covers_checks_the_output_triangles_of_the_reproducer():
     misses = [former.missing_triangles(c, *former.match(c, SYMMETRIES)) for c in configs]
     bad = [k for ks in misses for k in ks]
     assert bad, "the former canonical form covered every output triangle"
-    # every miss is a (+, -, -) triangle: two cut points and a fixed vertex
-    assert all(sorted(d[0] for d in k) == ["cut", "cut", "fixed"] for k in bad)
+    # every miss is one of the two triangles of a (+, -, -) quadrilateral: the cut points
+    # of both legs and a fixed acute vertex, or a cut point and both acute vertices
+    assert all(sorted(d[0] for d in k) in (["cut", "cut", "fixed"], ["cut", "fixed", "fixed"])
+               for k in bad)
 
 
 def _on_segment(p, a, b, tol=1e-12) -> bool:
