@@ -33,8 +33,11 @@ $(BSTAMP): $(STAMP)
 	@touch $@
 
 # The checker runs as two processes (one per balance mode) on the two cores.
-CHECK = $(PY) certificates/check.py certificates/corner-*.json & pid=$$!; \
-	$(PY) certificates/check.py certificates/edge-*.json; rc=$$?; \
+# certificates/paper-long-edge/ holds the certificates of the paper-long-edge model variant.
+CHECK = $(PY) certificates/check.py certificates/corner-*.json \
+	certificates/paper-long-edge/corner-*.json & pid=$$!; \
+	$(PY) certificates/check.py certificates/edge-*.json \
+	certificates/paper-long-edge/edge-*.json; rc=$$?; \
 	wait $$pid && exit $$rc
 
 prove: $(STAMP)

@@ -53,6 +53,15 @@ What is checked, and why it suffices
 6. configuration and case ids match their content hashes, the counts match, and finally
    the SHA-256 of the canonical JSON matches.
 
+7. *Model variant.*  A certificate whose ``model.warp`` is ``"paper-long-edge"`` (absent
+   means the standard rule above) proves a reading of the paper's analysis, not the
+   mesher's rule: each configuration also lists, per vertex, ``long_edges``, own edges of
+   the triangle that are half of a split leaf side starting at that vertex; along such an
+   edge ``h`` the vertex warps on ``[P, P + 2 alpha h]``, and no case has two vertices
+   warping along the edge between them (one cut point per edge, and the two ends'
+   thresholds ``2 alpha`` and ``alpha`` do not overlap when ``alpha < 1/3``, which is
+   checked).  Claim 1 is re-derived with those segments.
+
 Not checked here: that the list of configurations is complete (that is the enumeration
 argument over balanced neighbourhoods, which this file takes as given), and that the
 mesher places its vertices on the stated segments (that is the model the statement
@@ -75,6 +84,7 @@ from functools import lru_cache
 
 FORMAT = "gradedmesh-certificate/1"
 PATTERNS = tuple(itertools.product((-1, 0, 1), repeat=3))
+STANDARD, LONG_EDGE = "standard", "paper-long-edge"
 CORNERS = tuple(itertools.product((0, 1), repeat=3))
 
 
@@ -458,6 +468,7 @@ class Config:
     edges: tuple
     cases: int
     worst_case: str
+    long: tuple | None = None   # long own edges per vertex (paper-long-edge only)
 
 
 def parse_vertex(obj, where: str) -> Vertex:
@@ -496,13 +507,21 @@ def parse_config(obj, n: int) -> Config:
     tri_raw = sized(field(obj, "triangle", list, where), 3, where)
     edges_raw = sized(field(obj, "edges", list, where), 3, where)
     tri = tuple(point(p, where) for p in tri_raw)
-    edges = []
-    for es in edges_raw:
-        if not isinstance(es, list):
-            raise FormatError(f"{where}: edges must be lists of vectors")
-        edges.append(tuple(point(e, where) for e in es))
-    return Config(cid, kind, {"edges": edges_raw, "triangle": tri_raw}, tri, tuple(edges),
-                  field(obj, "cases", int, where), field(obj, "worst_case", str, where))
+    def vectors(lists):
+        out = []
+        for es in lists:
+            if not isinstance(es, list):
+                raise FormatError(f"{where}: edges must be lists of vectors")
+            out.append(tuple(point(e, where) for e in es))
+        return tuple(out)
+
+    raw = {"edges": edges_raw, "triangle": tri_raw}
+    long = None
+    if "long_edges" in obj:
+        raw["long_edges"] = sized(field(obj, "long_edges", list, where), 3, where)
+        long = vectors(raw["long_edges"])
+    return Config(cid, kind, raw, tri, vectors(edges_raw),
+                  field(obj, "cases", int, where), field(obj, "worst_case", str, where), long)
 
 
 def load(path: str):
@@ -541,6 +560,7 @@ class Certificate:
     limiting_configurations: list
     configurations: list
     cases: list
+    warp: str = STANDARD
 
 
 def parse(cert) -> Certificate:
@@ -555,6 +575,10 @@ def parse(cert) -> Certificate:
     if all_zero not in ("drop", "keep") or field(model, "balance", str, "model") not in (
             "corner", "edge"):
         raise FormatError("model: all_zero must be drop or keep, balance corner or edge")
+    warp = field(model, "warp", str, "model") if "warp" in model else STANDARD
+    if warp != LONG_EDGE:
+        if "warp" in model:
+            raise FormatError(f"model: unknown warp rule {warp!r}")
     threshold = field(cert, "threshold", dict, "certificate")
     bound = field(cert, "bound", dict, "certificate")
     mins = sized(field(bound, "min_angle_degrees", list, "bound"), 2, "bound.min_angle_degrees")
@@ -572,7 +596,8 @@ def parse(cert) -> Certificate:
                 "bound.limiting_configurations"),
         [parse_config(c, n) for n, c in
          enumerate(field(cert, "configurations", list, "certificate"))],
-        [parse_case(c, n) for n, c in enumerate(field(cert, "cases", list, "certificate"))])
+        [parse_case(c, n) for n, c in enumerate(field(cert, "cases", list, "certificate"))],
+        warp)
 
 
 class Grid:
@@ -582,7 +607,7 @@ class Grid:
     def __init__(self, cert: Certificate):
         den = cert.alpha.denominator
         for c in cert.configurations:
-            for p in c.triangle + tuple(e for es in c.edges for e in es):
+            for p in c.triangle + tuple(e for es in c.edges + (c.long or ()) for e in es):
                 den = _lcm(den, p[0].denominator, p[1].denominator)
         for k in cert.cases:
             for v in k.vertices:
@@ -637,9 +662,10 @@ def index_cases(cert: Certificate, grid: Grid) -> dict:
     return {r: n for key, n in index.items() for r in rotations(key)}
 
 
-def check_geometry(c: Config, grid: Grid) -> None:
+def check_geometry(c: Config, grid: Grid, warp: str = STANDARD) -> None:
     """A right triangle, counter-clockwise, right angle at vertex 0; at each vertex the
-    edges are sorted, distinct, non-zero and include the triangle's own two edges."""
+    edges are sorted, distinct, non-zero and include the triangle's own two edges; long
+    edges (exactly under ``paper-long-edge``) are sorted own edges."""
     T = [grid(p) for p in c.triangle]
     u = (T[1][0] - T[0][0], T[1][1] - T[0][1])
     w = (T[2][0] - T[0][0], T[2][1] - T[0][1])
@@ -652,12 +678,39 @@ def check_geometry(c: Config, grid: Grid) -> None:
         if es != sorted(set(es)) or (0, 0) in es or any(e not in es for e in own):
             raise ClaimFailed(f"configuration {c.id}: edges at vertex {i} are not sorted, "
                               f"distinct, non-zero and including the triangle's own edges")
+    if (c.long is not None) != (warp == LONG_EDGE):
+        raise FormatError(f"configuration {c.id}: long_edges must be given exactly under "
+                          f"the {LONG_EDGE} warp rule")
+    for i, ls in enumerate(c.long or ()):
+        ls = [grid(e) for e in ls]
+        own = [(T[j][0] - T[i][0], T[j][1] - T[i][1]) for j in range(3) if j != i]
+        if ls != sorted(set(ls)) or any(e not in own for e in ls):
+            raise ClaimFailed(f"configuration {c.id}: long edges at vertex {i} are not "
+                              f"sorted, distinct edges of the triangle")
+
+
+def warps_towards_each_other(combo) -> bool:
+    """Two warped vertices of ``combo`` move along the edge between them, each towards
+    the other (excluded under ``paper-long-edge``)."""
+    ws = [d for d in combo if d[0] == "warp"]
+    for a, b in itertools.combinations(ws, 2):
+        d = (b[1] - a[1], b[2] - a[2])
+        ea, eb = (a[3], a[4]), (b[3], b[4])
+        if (ea[0] * d[1] == ea[1] * d[0] and ea[0] * d[0] + ea[1] * d[1] > 0
+                and eb[0] * d[1] == eb[1] * d[0] and eb[0] * d[0] + eb[1] * d[1] < 0):
+            return True
+    return False
 
 
 def configuration_cases(c: Config, table: dict, index: dict, grid: Grid) -> set:
-    """Positions of the cases ``c`` produces over all sign patterns (claim 1)."""
+    """Positions of the cases ``c`` produces over all sign patterns (claim 1; claim 7:
+    a long edge's warp vector is twice the edge)."""
     Ts = [grid(p) for p in c.triangle]
     Es = [[grid(e) for e in es] for es in c.edges]
+    if c.long is not None:
+        for i, ls in enumerate(c.long):
+            long = {grid(e) for e in ls}
+            Es[i] = [(2 * e[0], 2 * e[1]) if e in long else e for e in Es[i]]
     found = set()
     for signs, triangles in table.items():
         for refs in triangles:
@@ -670,6 +723,8 @@ def configuration_cases(c: Config, table: dict, index: dict, grid: Grid) -> set:
                 else:
                     options.append([("warp", *Ts[ref[1]], *e) for e in Es[ref[1]]])
             for combo in itertools.product(*options):
+                if c.long is not None and warps_towards_each_other(combo):
+                    continue
                 n = index.get(combo)
                 if n is None:
                     strs = grid.strings(min(rotations(combo)))
@@ -795,6 +850,8 @@ def check_certificate(obj) -> Summary:
         raise ClaimFailed("the certificate lists no configurations or no cases")
     if not 0 < cert.alpha < Fraction(1, 2):
         raise ClaimFailed(f"model: alpha = {fmt(cert.alpha)} is not in (0, 1/2)")
+    if cert.warp == LONG_EDGE and not 3 * cert.alpha < 1:
+        raise ClaimFailed(f"model: the {LONG_EDGE} rule needs alpha < 1/3")
     grid = Grid(cert)
     index = index_cases(cert, grid)
     table = {s: stencil(s, cert.keep_all_zero) for s in PATTERNS
@@ -807,7 +864,7 @@ def check_certificate(obj) -> Summary:
         if c.id in ids:
             raise Duplicated(f"configuration {c.id} appears twice")
         ids.add(c.id)
-        check_geometry(c, grid)
+        check_geometry(c, grid, cert.warp)
         f = configuration_cases(c, table, index, grid)
         if len(f) != c.cases:
             raise CountMismatch(f"configuration {c.id}: produces {len(f)} cases, states "

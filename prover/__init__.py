@@ -4,7 +4,9 @@ Pipeline: :mod:`neighbourhood` (balanced neighbourhoods of a leaf) -> :mod:`fill
 (templates) -> :mod:`enumeration` (configurations) -> :mod:`stencils` and :mod:`cases`
 (segment cases) -> :mod:`lemma` (endpoint lemma, sympy) -> :mod:`certify` (exact witnesses
 and mpmath interval claims) -> :mod:`search` (alpha bisection) -> :mod:`certificate`
-(JSON) -> :mod:`report`.
+(JSON) -> :mod:`report`.  :mod:`warping` names the warping rules modelled (the standard
+one, the mesher's, and the ``paper-long-edge`` reading of the paper); :mod:`paper_alpha`
+verifies symbolically why the paper's alpha is 0.309017.
 """
 from .api import BoundInfo, bound_for, parse_alpha
 from .cases import CaseSet
@@ -14,10 +16,11 @@ from .enumeration import Configuration, enumerate_configurations
 from .neighbourhood import BALANCE_MODES, neighbourhoods
 from .search import AlphaSearch
 from .stencils import quad_split, stencil
+from .warping import PAPER_LONG_EDGE, READINGS, STANDARD, WARPS
 
 __all__ = [
     "AlphaSearch", "BALANCE_MODES", "BoundInfo", "CaseSet", "CertificationError",
-    "Configuration", "Coverage", "CoversInputError", "Result", "bound_for", "certify",
-    "enumerate_configurations", "neighbourhoods", "parse_alpha", "parse_configuration",
-    "quad_split", "stencil",
+    "Configuration", "Coverage", "CoversInputError", "PAPER_LONG_EDGE", "READINGS",
+    "Result", "STANDARD", "WARPS", "bound_for", "certify", "enumerate_configurations",
+    "neighbourhoods", "parse_alpha", "parse_configuration", "quad_split", "stencil",
 ]

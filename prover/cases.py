@@ -23,6 +23,7 @@ import numpy as np
 
 from .lattice import UNIT
 from .stencils import PATTERNS, stencil
+from .warping import STANDARD, check_warp, same_edge_warps, warp_vectors
 
 
 def canonical_rotation(descs):
@@ -37,19 +38,23 @@ def _vertex_options(ref, signs, config):
     i = ref[1]
     if signs[i] != 0:
         return [("fixed", tri[i])]
-    return [("warp", tri[i], e) for e in config.edges[i]]
+    return [("warp", tri[i], e) for e in warp_vectors(config, i)]
 
 
 def _all_warp(key) -> bool:
     return all(d[0] == "warp" for d in key)
 
 
-def case_keys(config, signs, keep_all_zero: bool):
-    """Every case key that ``config`` under sign pattern ``signs`` produces."""
+def case_keys(config, signs, keep_all_zero: bool, warp: str = STANDARD):
+    """Every case key that ``config`` under sign pattern ``signs`` produces (under the
+    ``paper-long-edge`` rule, long own edges warp twice as far and no two vertices warp
+    along the same edge: :mod:`prover.warping`)."""
     out = []
     for tri_refs in stencil(signs, keep_all_zero):
         options = [_vertex_options(r, signs, config) for r in tri_refs]
         out.extend(canonical_rotation(list(c)) for c in itertools.product(*options))
+    if check_warp(warp).no_double:
+        out = [k for k in out if not same_edge_warps(k)]
     return out
 
 
@@ -62,14 +67,15 @@ class CaseSet:
     per_config: list      # per configuration: sorted array of case positions
 
     @classmethod
-    def build(cls, configs, keep_all_zero: bool) -> "CaseSet":
-        return cls.build_both(configs)[1 if keep_all_zero else 0]
+    def build(cls, configs, keep_all_zero: bool, warp: str = STANDARD) -> "CaseSet":
+        return cls.build_both(configs, warp)[1 if keep_all_zero else 0]
 
     @classmethod
-    def build_both(cls, configs) -> tuple["CaseSet", "CaseSet"]:
+    def build_both(cls, configs, warp: str = STANDARD) -> tuple["CaseSet", "CaseSet"]:
         """The case sets for dropped and for kept all-zero triangles, in one pass: only
         the all-zero pattern yields cases whose three vertices all warp."""
-        per = [{k for s in PATTERNS for k in case_keys(c, s, True)} for c in configs]
+        check_warp(warp)
+        per = [{k for s in PATTERNS for k in case_keys(c, s, True, warp)} for c in configs]
         keep = cls._from(per)
         drop = cls._from([{k for k in ks if not _all_warp(k)} for ks in per])
         return drop, keep

@@ -16,6 +16,7 @@ import sympy
 from .cases import CaseSet, scaled_endpoints
 from .intervals import decimal, round_down, round_up
 from .lattice import UNIT, fraction_str
+from .warping import STANDARD, WARPS
 
 FORMAT = "gradedmesh-certificate/1"
 VERSION = "0.1.0"
@@ -57,8 +58,13 @@ def key_json(key):
 
 
 def config_json(config):
-    return {"triangle": [point_json(p) for p in config.triangle],
-            "edges": [[point_json(e) for e in es] for es in config.edges]}
+    """What a configuration's id hashes: triangle and edges, and the long own edges when
+    the configuration has them (``paper-long-edge`` rule only)."""
+    out = {"triangle": [point_json(p) for p in config.triangle],
+           "edges": [[point_json(e) for e in es] for es in config.edges]}
+    if config.long:
+        out["long_edges"] = [[point_json(e) for e in es] for es in config.long]
+    return out
 
 
 def config_id(config) -> str:
@@ -96,8 +102,20 @@ def tools() -> dict:
             "sympy": sympy.__version__, "prover": VERSION}
 
 
-def build(result, configs, cases: CaseSet, stats: dict) -> dict:
-    """The certificate object for a certified :class:`prover.certify.Result`."""
+WARP_STATEMENTS = {
+    "paper-long-edge": (" Warping rule 'paper-long-edge' (a model of the paper's analysis, "
+                        "not the mesher's rule): a vertex at the corner of a split leaf "
+                        "side may warp along the half edge to the side's midpoint by up to "
+                        "2 alpha of that edge, and no two vertices of one triangle warp "
+                        "along the edge between them."),
+}
+
+
+def build(result, configs, cases: CaseSet, stats: dict, warp: str = STANDARD) -> dict:
+    """The certificate object for a certified :class:`prover.certify.Result`; a model
+    variant of the warping rule is recorded as ``model.warp`` (absent: standard)."""
+    if warp not in WARPS:
+        raise ValueError(f"the {warp!r} reading is explored, not certified")
     if not result.certified:
         raise ValueError("no positive bound at this alpha: nothing to certify")
     alpha = result.alpha
@@ -118,7 +136,7 @@ def build(result, configs, cases: CaseSet, stats: dict) -> dict:
             "configurations, under any sign pattern and any positions of cut points in "
             "[alpha, 1 - alpha] of their edge and of warped vertices on [v, v + alpha e) "
             f"of an incident edge e, is counter-clockwise and has every angle >= {theta} "
-            "degrees."),
+            "degrees." + WARP_STATEMENTS.get(warp, "")),
         "model": {"alpha": fraction_str(alpha), "balance": result.mode, "all_zero": policy,
                   "stencil": STENCIL_RULE, "quad_rule": QUAD_RULE},
         "tools": tools(),
@@ -133,6 +151,8 @@ def build(result, configs, cases: CaseSet, stats: dict) -> dict:
         "configurations": [r for r, _ in cfg_rows],
         "cases": [case_json(k, alpha, w) for k, w in zip(cases.keys, result.witnesses)],
     }
+    if warp != STANDARD:
+        obj["model"]["warp"] = warp
     obj["sha256"] = sha256_hex(obj)
     return obj
 

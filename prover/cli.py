@@ -14,7 +14,9 @@ class UsageError(Exception):
 
 def _cmd_prove(args) -> int:
     from .pipeline import prove
-    prove(Path(args.outdir), quiet=args.quiet)
+    from .warping import WARPS
+    prove(Path(args.outdir), quiet=args.quiet,
+          warps=WARPS if args.warp == "all" else (args.warp,))
     return 0
 
 
@@ -68,6 +70,9 @@ def build_parser() -> argparse.ArgumentParser:
     pr = sub.add_parser("prove", help="enumerate, bisect alpha, certify, write certificates")
     pr.add_argument("--outdir", default=str(Path(__file__).resolve().parent.parent / "certificates"))
     pr.add_argument("--quiet", action="store_true")
+    pr.add_argument("--warp", choices=("all", "standard", "paper-long-edge"), default="all",
+                    help="warping rule(s) to prove: the standard one (the mesher's, which "
+                         "also writes REPORT.md) and/or the paper-long-edge model variant")
     pr.set_defaults(func=_cmd_prove)
     cv = sub.add_parser("covers", help="are these local configurations covered?")
     cv.add_argument("file")

@@ -115,3 +115,23 @@ def triangles(q: Square, state: str, leaves) -> list[tuple]:
     if state == D0:
         return [(c[1], c[2], c[0]), (c[3], c[0], c[2])]
     return [(c[0], c[1], c[3]), (c[2], c[3], c[1])]
+
+
+def long_edges_at(q: Square, state: str, v, targets, leaves) -> frozenset:
+    """Half-side edges of ``q`` from its corner ``v`` that end at a point of ``targets``
+    (any point when ``targets`` is None):
+    the edge ``v -> w`` when ``v`` is a corner of ``q`` and the side of ``q`` from ``v``
+    is split with midpoint ``w``.  The ``paper-long-edge`` warping rule measures the
+    threshold along such an edge on the whole side (twice the edge), as vectors from
+    ``v``."""
+    c = q.corners()
+    if state != SPLIT or v not in c:
+        return frozenset()
+    i = c.index(v)
+    out = set()
+    for side, nxt in ((i, c[(i + 1) % 4]), ((i + 3) % 4, c[(i + 3) % 4])):
+        h = ((nxt[0] - v[0]) // 2, (nxt[1] - v[1]) // 2)
+        end = (v[0] + h[0], v[1] + h[1])
+        if (targets is None or end in targets) and side_status(q, side, leaves):
+            out.add(h)
+    return frozenset(out)

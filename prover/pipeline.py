@@ -15,6 +15,7 @@ from .enumeration import enumerate_configurations
 from .neighbourhood import BALANCE_MODES
 from .progress import Progress
 from .search import AlphaSearch
+from .warping import STANDARD, WARPS, check_alpha
 
 PAPER_ALPHA = Fraction(309017, 10**6)
 POLICIES = (False, True)          # keep_all_zero
@@ -28,20 +29,26 @@ def certificate_name(mode: str, keep: bool, alpha: Fraction) -> str:
     return f"{mode}-{policy_name(keep)}-alpha-{float(alpha):.6f}.json"
 
 
+def variant_dir(outdir: Path, warp: str) -> Path:
+    """Where a warping rule's certificates go: ``outdir`` itself for the standard rule, a
+    subfolder named after the rule otherwise."""
+    return outdir if warp == STANDARD else outdir / warp
+
+
 @lru_cache(maxsize=None)
-def enumeration(mode: str):
+def enumeration(mode: str, warp: str = STANDARD):
     """Cached ``(configs, stats)`` of :func:`enumerate_configurations`."""
-    return enumerate_configurations(mode)
+    return enumerate_configurations(mode, warp)
 
 
 @lru_cache(maxsize=None)
-def case_sets(mode: str) -> tuple[CaseSet, CaseSet]:
+def case_sets(mode: str, warp: str = STANDARD) -> tuple[CaseSet, CaseSet]:
     """Cached ``(drop, keep)`` case sets of a balance mode."""
-    return CaseSet.build_both(enumeration(mode)[0])
+    return CaseSet.build_both(enumeration(mode, warp)[0], warp)
 
 
-def case_set(mode: str, keep: bool) -> CaseSet:
-    return case_sets(mode)[1 if keep else 0]
+def case_set(mode: str, keep: bool, warp: str = STANDARD) -> CaseSet:
+    return case_sets(mode, warp)[1 if keep else 0]
 
 
 @dataclass
@@ -54,11 +61,48 @@ class Run:
     searches: dict = field(default_factory=dict)     # (mode, keep) -> (alpha, bracket, steps)
     results: dict = field(default_factory=dict)      # (mode, keep, alpha) -> Result
     files: list = field(default_factory=list)
+    # the same for a model variant of the warping rule, keyed by (warp, ...) first
+    variant_stats: dict = field(default_factory=dict)
+    variant_keys: dict = field(default_factory=dict)
+    variant_searches: dict = field(default_factory=dict)
+    variant_results: dict = field(default_factory=dict)
 
 
-def prove_mode(mode: str, outdir: Path, quiet: bool) -> Run:
+def prove_variant(run: Run, warp: str, mode: str, outdir: Path, quiet: bool) -> None:
+    """Enumerate, bisect and certify under a model variant of the warping rule
+    (:mod:`prover.warping`); its certificates carry ``model.warp``."""
+    t0 = time.perf_counter()
+    configs, stats = enumeration(mode, warp)
+    sets = case_sets(mode, warp)
+    run.variant_stats[(warp, mode)] = stats
+    t1 = time.perf_counter()
+    for keep in POLICIES:
+        search = AlphaSearch(sets[keep]).optimise()
+        run.variant_keys[(warp, mode, keep)] = sets[keep].keys
+        run.variant_searches[(warp, mode, keep)] = search
+        for alpha in sorted({PAPER_ALPHA, search[0]}):
+            try:
+                check_alpha(alpha, warp)
+            except ValueError:
+                continue
+            res = certify(sets[keep], alpha, mode, keep, quiet=quiet)
+            run.variant_results[(warp, mode, keep, alpha)] = res
+            if res.certified:
+                obj = certificate.build(res, configs, sets[keep], stats, warp=warp)
+                path = variant_dir(outdir, warp) / certificate_name(mode, keep, alpha)
+                path.write_text(certificate.dumps(obj))
+                run.files.append(path)
+    run.phases[f"{warp}: enumeration and cases"] = t1 - t0
+    run.phases[f"{warp}: bisection and certification"] = time.perf_counter() - t1
+
+
+def prove_mode(mode: str, outdir: Path, quiet: bool, warps=WARPS) -> Run:
     """Everything for one balance mode (run in its own process)."""
     run = Run()
+    if STANDARD not in warps:
+        for warp in warps:
+            prove_variant(run, warp, mode, outdir, quiet)
+        return run
     t0 = time.perf_counter()
     configs, stats = enumeration(mode)
     bar = Progress(f"cases {mode}", 1, quiet)
@@ -86,33 +130,44 @@ def prove_mode(mode: str, outdir: Path, quiet: bool) -> Run:
                 path.write_text(certificate.dumps(obj))
                 run.files.append(path)
     run.phases["certification and writing"] = time.perf_counter() - t2
+    for warp in warps:
+        if warp != STANDARD:
+            prove_variant(run, warp, mode, outdir, quiet)
     return run
 
 
-def prove(outdir: Path, quiet: bool = False, out=sys.stdout, jobs: int = 2) -> Run:
-    """Both balance modes (in parallel when ``jobs > 1``), then the report."""
+def prove(outdir: Path, quiet: bool = False, out=sys.stdout, jobs: int = 2,
+          warps=WARPS) -> Run:
+    """Both balance modes (in parallel when ``jobs > 1``), then the report.  ``warps``
+    are the warping rules to prove (the standard one writes the report)."""
     outdir.mkdir(parents=True, exist_ok=True)
-    for old in outdir.glob("*-alpha-*.json"):
-        old.unlink()
+    for warp in warps:
+        variant_dir(outdir, warp).mkdir(exist_ok=True)
+        for old in variant_dir(outdir, warp).glob("*-alpha-*.json"):
+            old.unlink()
     t0 = time.perf_counter()
+    n = len(BALANCE_MODES)
     if jobs > 1:
         from concurrent.futures import ProcessPoolExecutor
-        with ProcessPoolExecutor(max_workers=min(jobs, len(BALANCE_MODES))) as ex:
-            parts = list(ex.map(prove_mode, BALANCE_MODES, [outdir] * 2, [quiet] * 2))
+        with ProcessPoolExecutor(max_workers=min(jobs, n)) as ex:
+            parts = list(ex.map(prove_mode, BALANCE_MODES, [outdir] * n, [quiet] * n,
+                                [tuple(warps)] * n))
     else:
-        parts = [prove_mode(m, outdir, quiet) for m in BALANCE_MODES]
+        parts = [prove_mode(m, outdir, quiet, tuple(warps)) for m in BALANCE_MODES]
     run = Run()
     for part in parts:
-        for name in ("stats", "keys", "searches", "results"):
+        for name in ("stats", "keys", "searches", "results", "variant_stats",
+                     "variant_keys", "variant_searches", "variant_results"):
             getattr(run, name).update(getattr(part, name))
         run.files += part.files
         for k, v in part.phases.items():
             run.phases[f"{k} (max over modes)"] = max(run.phases.get(f"{k} (max over modes)", 0), v)
     t1 = time.perf_counter()
     run.phases["modes in parallel, wall"] = t1 - t0
-    from .report import write_report
-    write_report(run, outdir)
-    run.phases["report and figures"] = time.perf_counter() - t1
+    if STANDARD in warps:
+        from .report import write_report
+        write_report(run, outdir)
+        run.phases["report and figures"] = time.perf_counter() - t1
     print_summary(run, out)
     return run
 
@@ -128,4 +183,8 @@ def print_summary(run: Run, out):
         else:
             print(f"{mode:<7} {policy_name(keep):<9} {float(alpha):.6f}   no positive bound{tag}",
                   file=out)
+    for (warp, mode, keep, alpha), res in sorted(run.variant_results.items()):
+        bound = f">= {float(res.theta):.6f}" if res.certified else "no positive bound"
+        print(f"{mode:<7} {policy_name(keep):<9} {float(alpha):.6f}   {bound}  (warp {warp})",
+              file=out)
     print("\nphase times: " + ", ".join(f"{k} {v:.1f} s" for k, v in run.phases.items()), file=out)

@@ -141,7 +141,9 @@ def write_report(run, outdir: Path):
       "bigger neighbour and a cut point near a fixed vertex (the paper's Fig. 4(b) "
       "situation); that case improves as alpha grows, because the cut point moves away "
       "from the vertex faster than the warp grows. It is overtaken near the best alpha by "
-      "a leg triangle with two warped vertices, which worsens with alpha.\n")
+      "a leg triangle with two warped vertices, which worsens with alpha. Why the paper "
+      "stopped at 0.309017 = (sqrt 5 - 1)/4: see the section on the paper's alpha below "
+      "(the `paper-long-edge` reading of its warping rule puts the optimum there).\n")
     w("## Model and assumptions\n")
     w("* Quadtree: leaves are squares; balance `corner` bounds the size ratio of leaves "
       "sharing an edge or a corner by 2, `edge` only of leaves sharing an edge.")
@@ -223,6 +225,8 @@ def write_report(run, outdir: Path):
           f"{len(res.limiting)} limiting case(s), e.g. `{case_id(keys[k])}` = "
           f"`{keys[k]}` (lattice units, leaf side {UNIT}).\n")
         w(f"![limiting case](figures/{name})\n")
+    from .report_alpha import section
+    L.extend(section(run, outdir, draw_case))
     w("## How to re-check\n")
     w("1. `make check` runs `certificates/check.py`, a standard-library-only exact checker "
       "that shares no code with the prover: it re-derives the stencil output of every "

@@ -1,0 +1,121 @@
+"""The REPORT.md section "Why the paper's alpha is 0.309017" (:mod:`prover.paper_alpha`
+facts, the prover's own limiting cases compared exactly, the ``paper-long-edge`` results
+and the table of the readings tried)."""
+from __future__ import annotations
+
+import json
+from fractions import Fraction
+from pathlib import Path
+
+from . import paper_alpha as P
+from .certificate import case_id
+from .warping import PAPER_LONG_EDGE, READINGS
+
+READINGS_FILE = Path(PAPER_LONG_EDGE) / "readings.json"
+
+
+def _exact_tangent(witness) -> Fraction:
+    """The witness angle's tangent ``cross / dot`` (both exact integers)."""
+    return Fraction(witness.cross, witness.dot)
+
+
+def _limiting_rows(keys, res, formula, name):
+    """One table row per limiting case: symbolic tangent, identity, exact value."""
+    rows = []
+    for k in res.limiting:
+        w = res.witnesses[k]
+        tan = P.case_tangent(keys[k], w.corner, w.vertex)
+        same = P.matches(keys[k], w.corner, w.vertex, formula)
+        exact = _exact_tangent(w) == P.value_at(formula, res.alpha)
+        rows.append(f"| {name} | `{case_id(keys[k])}` | `{keys[k]}` | `{tan}` | "
+                    f"{'yes' if same else 'NO'} | {'yes' if exact else 'NO'} |")
+    return rows
+
+
+def section(run, outdir: Path, draw_case=None) -> list[str]:
+    """Markdown lines of the section (figures drawn into ``outdir/figures``)."""
+    from .pipeline import PAPER_ALPHA, certificate_name, policy_name
+    L = ["## Why the paper's alpha is 0.309017\n"]
+    w = L.append
+    w("In the standard model the bound at 0.309017 is limited by a family that still "
+      "improves with alpha, so the paper's analysis must contain a case that worsens "
+      "sooner. The explanation below is checked symbolically by `prover/paper_alpha.py` "
+      "(sympy) and against the prover's own cases.\n")
+    w("| claim | sympy | holds |")
+    w("|---|---|---|")
+    for f in P.facts():
+        w(f"| {f.claim} | `{f.evidence}` | {'yes' if f.holds else 'NO'} |")
+    w("")
+    w("**The prover's limiting cases.** For each limiting case at alpha = 0.309017 (drop), "
+      "the tangent of its witness angle as a function of alpha (its segment ends are "
+      "affine in alpha), whether it is identically the formula, and whether the exact "
+      "rational tangent the certificate's witness has at alpha = 309017/10^6 equals the "
+      "formula's value there:\n")
+    w("| model | case | key (lattice units, leaf side 8) | tangent | = formula | exact at 0.309017 |")
+    w("|---|---|---|---|---|---|")
+    for (mode, keep, alpha), res in sorted(run.results.items()):
+        if alpha == PAPER_ALPHA and not keep and res.certified:
+            L.extend(_limiting_rows(run.keys[(mode, keep)], res, P.INCREASING,
+                                    f"standard {mode}: a/(2a^2+3a+2)"))
+    for (warp, mode, keep, alpha), res in sorted(run.variant_results.items()):
+        if alpha == PAPER_ALPHA and not keep and res.certified:
+            L.extend(_limiting_rows(run.variant_keys[(warp, mode, keep)], res, P.DECREASING,
+                                    f"{warp} {mode}: (1-2a-2a^2)/(1+3a)"))
+    w("")
+    w("**The reading that produces the decreasing case.** The paper's Fig. 4(a) discusses "
+      "an edge that is the short edge of a small triangle and lies on the long edge of a "
+      "bigger one: measured on the small triangle the warp of its end vertex reaches B, "
+      "measured on the big one it reaches C, twice as far, and a cut point between B and C "
+      "warps the vertex for one triangle and not for the other. The paper concludes that "
+      "alpha must be one value for both; the reading `paper-long-edge` "
+      "(`prover/warping.py`) takes its per-triangle analysis literally: where a leaf side "
+      "is split by its midpoint w, the corner v of that side may warp along the triangle's "
+      "own half edge v -> w by up to 2 alpha |vw| (the threshold of the whole side). It "
+      "also uses a fact of the mesher the standard model does not need: one cut point per "
+      "edge and non-overlapping thresholds (2 alpha + alpha < 1 for alpha < 1/3) mean the "
+      "two ends of one edge never both warp along it. Cut points keep the range "
+      "[alpha, 1 - alpha] (a superset). This model holds for alpha < 1/3 only; the mesher "
+      "does not implement it (it keeps the standard rule, which the standard certificates "
+      "cover). Since the mesher's reachable triangles never have two ends of an edge "
+      "warped along it and every standard warp segment lies in the variant's, its outputs "
+      "are inside the variant's model too: the variant's bound is a valid, never larger, "
+      "bound for the mesher at the same alpha < 1/3.\n")
+    w("| balance | all-zero | best alpha (bisection) | limiting cases of the final bracket | certified bound at the certificate's alpha | certificate |")
+    w("|---|---|---|---|---|---|")
+    for (warp, mode, keep), (best, (slo, shi), _) in sorted(run.variant_searches.items()):
+        keys = run.variant_keys[(warp, mode, keep)]
+        certs = [(a, r) for (wp, m, k, a), r in sorted(run.variant_results.items())
+                 if (wp, m, k) == (warp, mode, keep)]
+        for alpha, res in certs or [(best, None)]:
+            bound = (f">= {float(res.theta):.6f} at {float(alpha):.6f}" if res and res.certified
+                     else f"none at {float(alpha):.6f} (a case inverts)")
+            name = (f"`{warp}/{certificate_name(mode, keep, alpha)}`" if res and res.certified
+                    else "")
+            w(f"| {mode} | {policy_name(keep)} | {float(best):.6f} | `{case_id(keys[slo.case])}` "
+              f"({slo.slope:+.2f} deg/unit, {slo.bound:.6f}) / `{case_id(keys[shi.case])}` "
+              f"({shi.slope:+.2f}, {shi.bound:.6f}) | {bound} | {name} |")
+    w("")
+    if draw_case is not None:
+        for (warp, mode, keep, alpha), res in sorted(run.variant_results.items()):
+            if alpha == PAPER_ALPHA and not keep and res.certified and mode == "corner":
+                keys = run.variant_keys[(warp, mode, keep)]
+                k = res.limiting[0]
+                name = f"limiting-{warp}-{mode}-{policy_name(keep)}-{float(alpha):.6f}.png"
+                draw_case(outdir / "figures" / name, keys[k], alpha, res.witnesses[k],
+                          f"{warp} {mode}/{policy_name(keep)} alpha={float(alpha):.6f} "
+                          f"case {case_id(keys[k])}")
+                w(f"![limiting case of {warp}](figures/{name})\n")
+    path = outdir / READINGS_FILE
+    if path.exists():
+        data = json.loads(path.read_text())
+        w("**Readings tried** (`python scripts/paper_readings.py`, float bisection as above, "
+          "not certificates; the certified numbers are in the certificates):\n")
+        w("| reading | rule | balance | all-zero | best alpha | F(best) deg | F(0.309017) deg | limiting at 0.309017 |")
+        w("|---|---|---|---|---|---|---|---|")
+        for r in data["rows"]:
+            flag = "" if r["within_model"] else " (outside its model)"
+            w(f"| `{r['reading']}` | {READINGS[r['reading']].summary} | {r['balance']} | "
+              f"{r['all_zero']} | {r['best_alpha']}{flag} | {r['bound_at_best']:.6f} | "
+              f"{r['bound_at_paper_alpha']:.6f} | `{r['limiting_at_paper_alpha']}` |")
+        w("")
+    return L
