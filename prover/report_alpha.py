@@ -76,10 +76,11 @@ def section(run, outdir: Path, draw_case=None) -> list[str]:
       "two ends of one edge never both warp along it. Cut points keep the range "
       "[alpha, 1 - alpha] (a superset). This model holds for alpha < 1/3 only; the mesher "
       "does not implement it (it keeps the standard rule, which the standard certificates "
-      "cover). Since the mesher's reachable triangles never have two ends of an edge "
-      "warped along it and every standard warp segment lies in the variant's, its outputs "
-      "are inside the variant's model too: the variant's bound is a valid, never larger, "
-      "bound for the mesher at the same alpha < 1/3.\n")
+      "cover). The mesher never warps both ends of an edge along it (one cut point, and "
+      "alpha |e| from each end cannot overlap), and every standard warp segment lies in "
+      "the variant's, so the mesher's outputs are inside the variant's model as well: its "
+      "certificates are valid bounds for the mesher too, though not tighter ones (at "
+      "0.309017 both round to 5.659893 deg; the standard minimum is the larger).\n")
     w("| balance | all-zero | best alpha (bisection) | limiting cases of the final bracket | certified bound at the certificate's alpha | certificate |")
     w("|---|---|---|---|---|---|")
     for (warp, mode, keep), (best, (slo, shi), _) in sorted(run.variant_searches.items()):

@@ -174,3 +174,17 @@ def test_checker_refuses_the_variant_beyond_one_third(small_variant):
     cert["model"]["alpha"] = "1/3"
     with pytest.raises(check.ClaimFailed, match="1/3"):
         check.check_certificate(_rehash(cert))
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("mode", ["corner", "edge"])
+def test_variant_bisection_lands_on_the_paper_alpha(mode):
+    """The paper-long-edge bisection itself, from the enumeration: within 1e-6 of the
+    paper's alpha, between the increasing family and the 2-alpha case."""
+    from prover.pipeline import case_sets
+    from prover.search import AlphaSearch
+    cs = case_sets(mode, PAPER_LONG_EDGE)[0]
+    best, (lo, hi), _ = AlphaSearch(cs).optimise()
+    assert abs(best - P.PAPER_ALPHA) <= Fraction(1, 10**6)
+    assert lo.slope > 0 > hi.slope
+    assert abs(float(best) - float(P.ALPHA_STAR)) < 1e-6
