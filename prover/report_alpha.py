@@ -115,8 +115,13 @@ def section(run, outdir: Path, draw_case=None) -> list[str]:
         w("|---|---|---|---|---|---|---|---|")
         for r in data["rows"]:
             flag = "" if r["within_model"] else " (outside its model)"
-            w(f"| `{r['reading']}` | {READINGS[r['reading']].summary} | {r['balance']} | "
+            rule = READINGS[r["reading"]].summary.replace("|", "\\|")
+            w(f"| `{r['reading']}` | {rule} | {r['balance']} | "
               f"{r['all_zero']} | {r['best_alpha']}{flag} | {r['bound_at_best']:.6f} | "
               f"{r['bound_at_paper_alpha']:.6f} | `{r['limiting_at_paper_alpha']}` |")
-        w("")
+        paper = Fraction(data["paper_alpha"])
+        hits = sorted({r["reading"] for r in data["rows"] if r["all_zero"] == "drop"
+                       and abs(Fraction(r["best_alpha"]) - paper) <= Fraction(1, 10**6)})
+        w(f"\nReadings whose bisection (all-zero dropped) lands within 1e-6 of "
+          f"{float(paper):.6f}: {', '.join(f'`{h}`' for h in hits) or 'none'}.\n")
     return L

@@ -55,7 +55,7 @@ class Reading:
 #: ``scripts/paper_readings.py`` only, to show where each one's optimum lies.
 READINGS = {r.name: r for r in (
     Reading(STANDARD, None, False, Fraction(1, 2),
-            "alpha |e| along every background edge e (the mesher's rule)"),
+            "alpha times the length of every background edge (the mesher's rule)"),
     Reading("standard-no-double", None, True, Fraction(1, 2),
             "standard, and no two vertices warp along the edge between them"),
     Reading("long-edge-any", "any", False, Fraction(1, 3),
