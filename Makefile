@@ -34,8 +34,10 @@ $(BSTAMP): $(STAMP)
 	$(PIP) install -c constraints.txt -e ".[bench]"
 	@touch $@
 
-# The checker runs on the two cores, one process per certificate, largest first.
-CHECK = ls -S certificates/*-alpha-*.json | xargs -P 2 -n 1 $(PY) certificates/check.py
+# The checker runs on the two cores, one process per certificate, largest first;
+# certificates/paper-long-edge/ holds the certificates of the paper-long-edge model variant.
+CHECK = ls -S certificates/*-alpha-*.json certificates/paper-long-edge/*-alpha-*.json \
+	| xargs -P 2 -n 1 $(PY) certificates/check.py
 
 # `prove --check` runs the same checker on each certificate as soon as it is written.
 prove: $(STAMP)

@@ -79,6 +79,16 @@ What is checked, and why it suffices
    from every background triangle of every balanced quadtree, is a point of a case box,
    and has every angle >= theta.
 
+9. *Model variant.*  A certificate whose ``model.warp`` is ``"paper-long-edge"`` (absent
+   means the standard rule above) proves a reading of the paper's analysis, not the
+   mesher's rule: each configuration also lists, per vertex, ``long_edges``, own edges of
+   the triangle that are half of a split leaf side starting at that vertex; along such an
+   edge ``h`` the vertex warps on ``[P, P + 2 alpha h]``, and no case has two vertices
+   warping along the edge between them (one cut point per edge, and the two ends'
+   thresholds ``2 alpha`` and ``alpha`` do not overlap when ``alpha < 1/3``, which is
+   checked).  Claim 1 is re-derived with those segments, claim 8 with the long edges
+   derived by the checker's own enumeration (H below).
+
 What stays assumed is the model: that the mesher's background is the template fill of a
 quadtree balanced in the stated mode, that its output triangles are the stencil's (the
 rule of :func:`stencil`, which the test suite compares with the mesher's table), and
@@ -140,6 +150,12 @@ G. *The border of the root.*  Reflecting the quadtree across the root's sides (t
    inside.  A border configuration thus has the triangle of an interior one and stars
    that are subsets of its stars; every case it produces (one per sign pattern and warp
    edge) is a case of the interior one.
+H. *Long edges* (``paper-long-edge`` only).  A long edge at a vertex ``v`` of ``T`` is
+   an own edge ``v -> m`` of ``T`` that is half of a split side of a leaf ``Q``, from
+   its corner ``v`` to its midpoint ``m``.  Such a ``Q`` contains ``v``, so it is ``L`` or
+   a leaf of ``N(L)`` (A), and whether that side is split is part of ``Q``'s fill (E):
+   the enumeration derives the long edges with the stars, from the same fills
+   (:func:`long_star`), so a configuration with its long edges is fixed by the same data.
 
 Exit status: 0 when every certificate is VERIFIED, 1 when a check failed, 2 for a usage
 error or an unreadable or malformed file.
@@ -159,6 +175,7 @@ from functools import lru_cache
 
 FORMAT = "gradedmesh-certificate/1"
 PATTERNS = tuple(itertools.product((-1, 0, 1), repeat=3))
+STANDARD, LONG_EDGE = "standard", "paper-long-edge"
 CORNERS = tuple(itertools.product((0, 1), repeat=3))
 ENDS2 = tuple(itertools.product((0, 1), repeat=2))
 
@@ -555,6 +572,7 @@ class Config:
     edges: tuple
     cases: int
     worst_case: str
+    long: tuple | None = None   # long own edges per vertex (paper-long-edge only)
 
 
 def parse_vertex(obj, where: str) -> Vertex:
@@ -593,13 +611,21 @@ def parse_config(obj, n: int) -> Config:
     tri_raw = sized(field(obj, "triangle", list, where), 3, where)
     edges_raw = sized(field(obj, "edges", list, where), 3, where)
     tri = tuple(point(p, where) for p in tri_raw)
-    edges = []
-    for es in edges_raw:
-        if not isinstance(es, list):
-            raise FormatError(f"{where}: edges must be lists of vectors")
-        edges.append(tuple(point(e, where) for e in es))
-    return Config(cid, kind, {"edges": edges_raw, "triangle": tri_raw}, tri, tuple(edges),
-                  field(obj, "cases", int, where), field(obj, "worst_case", str, where))
+    def vectors(lists):
+        out = []
+        for es in lists:
+            if not isinstance(es, list):
+                raise FormatError(f"{where}: edges must be lists of vectors")
+            out.append(tuple(point(e, where) for e in es))
+        return tuple(out)
+
+    raw = {"edges": edges_raw, "triangle": tri_raw}
+    long = None
+    if "long_edges" in obj:
+        raw["long_edges"] = sized(field(obj, "long_edges", list, where), 3, where)
+        long = vectors(raw["long_edges"])
+    return Config(cid, kind, raw, tri, vectors(edges_raw),
+                  field(obj, "cases", int, where), field(obj, "worst_case", str, where), long)
 
 
 def load(path: str):
@@ -638,6 +664,7 @@ class Certificate:
     limiting_configurations: list
     configurations: list
     cases: list
+    warp: str = STANDARD
 
 
 def parse(cert) -> Certificate:
@@ -652,6 +679,10 @@ def parse(cert) -> Certificate:
     if all_zero not in ("drop", "keep") or field(model, "balance", str, "model") not in (
             "corner", "edge"):
         raise FormatError("model: all_zero must be drop or keep, balance corner or edge")
+    warp = field(model, "warp", str, "model") if "warp" in model else STANDARD
+    if warp != LONG_EDGE:
+        if "warp" in model:
+            raise FormatError(f"model: unknown warp rule {warp!r}")
     threshold = field(cert, "threshold", dict, "certificate")
     bound = field(cert, "bound", dict, "certificate")
     mins = sized(field(bound, "min_angle_degrees", list, "bound"), 2, "bound.min_angle_degrees")
@@ -669,7 +700,8 @@ def parse(cert) -> Certificate:
                 "bound.limiting_configurations"),
         [parse_config(c, n) for n, c in
          enumerate(field(cert, "configurations", list, "certificate"))],
-        [parse_case(c, n) for n, c in enumerate(field(cert, "cases", list, "certificate"))])
+        [parse_case(c, n) for n, c in enumerate(field(cert, "cases", list, "certificate"))],
+        warp)
 
 
 class Grid:
@@ -701,7 +733,7 @@ def _points_denominator(cert: Certificate) -> int:
     """The least common denominator of every point, edge and case vertex."""
     den = 1
     for c in cert.configurations:
-        for p in c.triangle + tuple(e for es in c.edges for e in es):
+        for p in c.triangle + tuple(e for es in c.edges + (c.long or ()) for e in es):
             den = _lcm(den, p[0].denominator, p[1].denominator)
     for k in cert.cases:
         for v in k.vertices:
@@ -748,9 +780,10 @@ def index_cases(cert: Certificate, grid: Grid) -> dict:
     return {r: n for key, n in index.items() for r in rotations(key)}
 
 
-def check_geometry(c: Config, grid: Grid) -> None:
+def check_geometry(c: Config, grid: Grid, warp: str = STANDARD) -> None:
     """A right triangle, counter-clockwise, right angle at vertex 0; at each vertex the
-    edges are sorted, distinct, non-zero and include the triangle's own two edges."""
+    edges are sorted, distinct, non-zero and include the triangle's own two edges; long
+    edges (exactly under ``paper-long-edge``) are sorted own edges."""
     T = [grid(p) for p in c.triangle]
     u = (T[1][0] - T[0][0], T[1][1] - T[0][1])
     w = (T[2][0] - T[0][0], T[2][1] - T[0][1])
@@ -763,14 +796,44 @@ def check_geometry(c: Config, grid: Grid) -> None:
         if es != sorted(set(es)) or (0, 0) in es or any(e not in es for e in own):
             raise ClaimFailed(f"configuration {c.id}: edges at vertex {i} are not sorted, "
                               f"distinct, non-zero and including the triangle's own edges")
+    if (c.long is not None) != (warp == LONG_EDGE):
+        raise FormatError(f"configuration {c.id}: long_edges must be given exactly under "
+                          f"the {LONG_EDGE} warp rule")
+    for i, ls in enumerate(c.long or ()):
+        ls = [grid(e) for e in ls]
+        own = [(T[j][0] - T[i][0], T[j][1] - T[i][1]) for j in range(3) if j != i]
+        if ls != sorted(set(ls)) or any(e not in own for e in ls):
+            raise ClaimFailed(f"configuration {c.id}: long edges at vertex {i} are not "
+                              f"sorted, distinct edges of the triangle")
+
+
+def warps_towards_each_other(combo) -> bool:
+    """Two warped vertices of ``combo`` move along the edge between them, each towards
+    the other (excluded under ``paper-long-edge``)."""
+    ws = [d for d in combo if d[0] == "warp"]
+    for a, b in itertools.combinations(ws, 2):
+        d = (b[1] - a[1], b[2] - a[2])
+        ea, eb = (a[3], a[4]), (b[3], b[4])
+        if (ea[0] * d[1] == ea[1] * d[0] and ea[0] * d[0] + ea[1] * d[1] > 0
+                and eb[0] * d[1] == eb[1] * d[0] and eb[0] * d[0] + eb[1] * d[1] < 0):
+            return True
+    return False
 
 
 def configuration_cases(c: Config, table: dict, index: dict, grid: Grid) -> set:
-    """Positions of the cases ``c`` produces over all sign patterns (claim 1)."""
+    """Positions of the cases ``c`` produces over all sign patterns (claim 1; claim 9:
+    a long edge's warp vector is twice the edge, and no two vertices warp along the edge
+    between them)."""
     Ts = tuple(grid.key(p) for p in c.triangle)
-    Es = tuple(tuple(grid.key(e) for e in es) for es in c.edges)
+    Es = [[grid.key(e) for e in es] for es in c.edges]
+    if c.long is not None:
+        for i, ls in enumerate(c.long):
+            long = {grid.key(e) for e in ls}
+            Es[i] = [(2 * e[0], 2 * e[1]) if e in long else e for e in Es[i]]
+    Es = tuple(tuple(es) for es in Es)
+    no_double = c.long is not None
     found = set()
-    for signs, combo in configuration_keys(Ts, Es, tuple(sorted(table))):
+    for signs, combo in configuration_keys(Ts, Es, tuple(sorted(table)), no_double):
         n = index.get(combo)
         if n is None:
             strs = grid.strings(min(rotations(combo)))
@@ -787,9 +850,11 @@ _COVERING: dict = {}
 
 
 @lru_cache(maxsize=None)
-def configuration_keys(Ts: tuple, Es: tuple, patterns: tuple) -> tuple:
-    """Every ``(sign pattern, case key)`` of the triangle ``Ts`` with the edges ``Es``
-    (integer points) under the stencil, for the given sign patterns.  Cached: the
+def configuration_keys(Ts: tuple, Es: tuple, patterns: tuple, no_double: bool = False) -> tuple:
+    """Every ``(sign pattern, case key)`` of the triangle ``Ts`` with the warp vectors
+    ``Es`` (integer points) under the stencil, for the given sign patterns; with
+    ``no_double``, not those where two vertices warp along the edge between them
+    (:func:`warps_towards_each_other`).  Cached: the
     certificates of one enumeration at several alphas ask for the same keys."""
     keep = (0, 0, 0) in patterns
     out = []
@@ -803,7 +868,8 @@ def configuration_keys(Ts: tuple, Es: tuple, patterns: tuple) -> tuple:
                     options.append([("fixed", *Ts[ref[1]])])
                 else:
                     options.append([("warp", *Ts[ref[1]], *e) for e in Es[ref[1]]])
-            out += [(signs, combo) for combo in itertools.product(*options)]
+            out += [(signs, combo) for combo in itertools.product(*options)
+                    if not (no_double and warps_towards_each_other(combo))]
     return tuple(out)
 
 
@@ -1316,18 +1382,37 @@ def leaf_triangles(q, split: tuple, diagonal) -> list:
     return out
 
 
+@lru_cache(maxsize=None)
+def long_star(q, split: tuple, v, tri) -> frozenset:
+    """Long edges at ``v`` from leaf ``q`` (``paper-long-edge``): for each split side of
+    ``q`` with ``v`` as one end, the half ``v -> m`` to its midpoint ``m`` when ``m`` is a
+    vertex of ``tri`` too (an own edge of the triangle), as vectors from ``v``."""
+    c = _corners(q)
+    out = set()
+    for j in range(4):
+        a, b = c[j], c[(j + 1) % 4]
+        if split[j] and v in (a, b):
+            m = ((a[0] + b[0]) // 2, (a[1] + b[1]) // 2)
+            if m in tri:
+                out.add((m[0] - v[0], m[1] - v[1]))
+    return frozenset(out)
+
+
 def rotate(config) -> tuple:
     """A configuration turned a quarter turn counter-clockwise about ``L``'s centre: a
     rotation keeps the triangle counter-clockwise with its right angle first, so it maps
     the stencil's output to the stencil's output (a reflection would swap the acute
-    vertices and so the diagonal of the ``+`` at the right angle)."""
-    tri, edges = config
+    vertices and so the diagonal of the ``+`` at the right angle).  Long edges, when the
+    configuration has them (a third entry), turn with the edges."""
+    tri, *stars = config
     return (tuple((UNIT - p[1], p[0]) for p in tri),
-            tuple(tuple(sorted((-e[1], e[0]) for e in es)) for es in edges))
+            *(tuple(tuple(sorted((-e[1], e[0]) for e in es)) for es in edges)
+              for edges in stars))
 
 
 def canonical(config) -> tuple:
-    """The smallest of the four rotations of ``(triangle, edges)`` (integer lattice).
+    """The smallest of the four rotations of ``(triangle, edges[, long edges])`` (integer
+    lattice).
     No rotation but the identity maps a triangle's vertex tuple to itself, so the
     smallest rotated triangle decides; only its edges are rotated."""
     tri = config[0]
@@ -1349,14 +1434,17 @@ def _describe(fill) -> str:
     return "diagonal " + ("lower-left to upper-right" if d == 0 else "lower-right to upper-left")
 
 
-def _configurations_of(patch, found: dict, memo: set, raw: set) -> None:
+def _configurations_of(patch, found: dict, memo: set, raw: set, long: bool = False) -> None:
     """Add every configuration of the neighbourhood ``patch`` to ``found`` (canonical
-    configuration -> how one arises)."""
+    configuration -> how one arises); with ``long``, each with its long edges per vertex
+    (:func:`long_star`) as a third entry."""
     known = list(patch) + [LEAF]
     status = {q: tuple(_across(q, j, known) for j in range(4)) for q in known}
     for lsplit, ldiag in fills(status[LEAF]):
         for tri in leaf_triangles(LEAF, lsplit, ldiag):
             base = tuple(star(LEAF, lsplit, ldiag, v) for v in tri)
+            if long:
+                base += tuple(long_star(LEAF, lsplit, v, tri) for v in tri)
             options = []
             for q in patch:
                 if not any(q[0] <= v[0] <= q[0] + q[2] and q[1] <= v[1] <= q[1] + q[2]
@@ -1364,7 +1452,10 @@ def _configurations_of(patch, found: dict, memo: set, raw: set) -> None:
                     continue
                 by_contribution: dict = {}
                 for f in fills(status[q]):
-                    by_contribution.setdefault(tuple(star(q, *f, v) for v in tri), (q, f))
+                    contribution = tuple(star(q, *f, v) for v in tri)
+                    if long:
+                        contribution += tuple(long_star(q, f[0], v, tri) for v in tri)
+                    by_contribution.setdefault(contribution, (q, f))
                 options.append(by_contribution)
             key = (tri, base, tuple(sorted(tuple(sorted(o)) for o in options)))
             if key in memo:
@@ -1373,9 +1464,10 @@ def _configurations_of(patch, found: dict, memo: set, raw: set) -> None:
             for choice in itertools.product(*(list(o.items()) for o in options)):
                 stars = [set(b) for b in base]
                 for contribution, _ in choice:
-                    for i in range(3):
+                    for i in range(len(base)):
                         stars[i] |= contribution[i]
-                config = (tri, tuple(tuple(sorted(s)) for s in stars))
+                stars = [tuple(sorted(s)) for s in stars]
+                config = (tri, tuple(stars[:3])) + ((tuple(stars[3:]),) if long else ())
                 if config in raw:
                     continue
                 raw.add(config)
@@ -1386,8 +1478,9 @@ def _configurations_of(patch, found: dict, memo: set, raw: set) -> None:
 
 @dataclass(frozen=True)
 class Enumeration:
-    """The checker's own enumeration for one balance mode."""
-    balance: str
+    """The checker's own enumeration for one balance mode (with long edges for the
+    ``paper-long-edge`` rule when ``long``)."""
+    balance: tuple             # (balance mode, with long edges)
     neighbourhoods: int
     configurations: dict       # canonical configuration -> a witness of how it arises, sorted
     nanoseconds: int           # wall time of the enumeration (reported, never compared)
@@ -1396,25 +1489,25 @@ class Enumeration:
 _ENUMERATIONS: dict = {}
 
 
-def own_enumeration(balance: str) -> Enumeration:
+def own_enumeration(balance: str, long: bool = False) -> Enumeration:
     """Every configuration of every balanced quadtree under ``balance``, canonical under
-    the four rotations (the argument is in the module docstring, *Completeness*);
-    computed once per process."""
-    if balance not in _ENUMERATIONS:
-        _ENUMERATIONS[balance] = _enumerate(balance)
-    return _ENUMERATIONS[balance]
+    the four rotations (the argument is in the module docstring, *Completeness*), with
+    long edges when ``long``; computed once per process."""
+    if (balance, long) not in _ENUMERATIONS:
+        _ENUMERATIONS[(balance, long)] = _enumerate(balance, long)
+    return _ENUMERATIONS[(balance, long)]
 
 
-def _enumerate(balance: str) -> Enumeration:
+def _enumerate(balance: str, long: bool = False) -> Enumeration:
     start = time.perf_counter_ns()
     patches = window_neighbourhoods(balance)
     found: dict = {}
     memo: set = set()
     raw: set = set()
     for patch in patches:
-        _configurations_of(patch, found, memo, raw)
+        _configurations_of(patch, found, memo, raw, long)
     found = dict(sorted(found.items()))
-    return Enumeration(balance, len(patches), found, time.perf_counter_ns() - start)
+    return Enumeration((balance, long), len(patches), found, time.perf_counter_ns() - start)
 
 
 def _leaf_units(p) -> list:
@@ -1423,9 +1516,12 @@ def _leaf_units(p) -> list:
 
 def config_strings(config) -> dict:
     """A lattice configuration in the certificate's JSON form (leaf units)."""
-    tri, edges = config
-    return {"triangle": [_leaf_units(p) for p in tri],
-            "edges": [[_leaf_units(e) for e in es] for es in edges]}
+    tri, edges, *long = config
+    out = {"triangle": [_leaf_units(p) for p in tri],
+           "edges": [[_leaf_units(e) for e in es] for es in edges]}
+    if long:
+        out["long_edges"] = [[_leaf_units(e) for e in es] for es in long[0]]
+    return out
 
 
 def witness_text(witness) -> str:
@@ -1444,25 +1540,26 @@ def lattice_configuration(c: Config):
     """A certificate configuration on the checker's lattice, canonical; None when a
     coordinate is not a multiple of ``1 / UNIT`` (then it is no configuration of ours)."""
     scaled = []
-    for p in c.triangle + tuple(e for es in c.edges for e in es):
+    for p in c.triangle + tuple(e for es in c.edges + (c.long or ()) for e in es):
         x, y = p[0].numerator * UNIT, p[1].numerator * UNIT
         if x % p[0].denominator or y % p[1].denominator:
             return None
         scaled.append((x // p[0].denominator, y // p[1].denominator))
     stars, k = [], 3
-    for es in c.edges:
+    for es in c.edges + (c.long or ()):
         stars.append(tuple(sorted(scaled[k:k + len(es)])))
         k += len(es)
-    return canonical((tuple(scaled[:3]), tuple(stars)))
+    long = (tuple(stars[3:]),) if c.long is not None else ()
+    return canonical((tuple(scaled[:3]), tuple(stars[:3])) + long)
 
 
-def check_complete(listed: set, balance: str) -> int:
+def check_complete(listed: set, balance: str, long: bool = False) -> int:
     """Every configuration of the checker's own enumeration for ``balance`` is in
     ``listed`` (the certificate's configurations by :func:`lattice_configuration`, so up
     to the four rotations); raise ConfigurationMissing naming the first missing one and a
     neighbourhood that produces it.  Returns the number of listed configurations that
     the enumeration does not produce (allowed: they only make the statement stronger)."""
-    enum = own_enumeration(balance)
+    enum = own_enumeration(balance, long)
     for config, witness in enum.configurations.items():
         if config not in listed:
             strs = config_strings(config)
@@ -1484,6 +1581,7 @@ class Summary:
     balance: str = ""
     derived: int | None = None     # configurations of the checker's own enumeration
     extra: int | None = None       # listed configurations it does not produce
+    warp: str = STANDARD
 
 
 def check_certificate(obj, complete: bool = True) -> Summary:
@@ -1495,17 +1593,21 @@ def check_certificate(obj, complete: bool = True) -> Summary:
         raise ClaimFailed("the certificate lists no configurations or no cases")
     if not 0 < cert.alpha < Fraction(1, 2):
         raise ClaimFailed(f"model: alpha = {fmt(cert.alpha)} is not in (0, 1/2)")
+    if cert.warp == LONG_EDGE and not 3 * cert.alpha < 1:
+        raise ClaimFailed(f"model: the {LONG_EDGE} rule needs alpha < 1/3")
     balance = cert.raw["model"]["balance"]
+    long = cert.warp == LONG_EDGE
     extra = None
     if complete:
-        extra = check_complete({lattice_configuration(c) for c in cert.configurations}, balance)
+        extra = check_complete({lattice_configuration(c) for c in cert.configurations},
+                               balance, long)
     grid = Grid(cert)
     index = index_cases(cert, grid)
     table = {s: stencil(s, cert.keep_all_zero) for s in PATTERNS
              if cert.keep_all_zero or s != (0, 0, 0)}
     found, used, ids = [], set(), set()
     shared = _COVERING.setdefault((tuple(sorted(index.items(), key=lambda kv: kv[1])),
-                                   tuple(sorted(table))), {})
+                                   tuple(sorted(table)), cert.warp), {})
     for c in cert.configurations:
         if c.id != "C" + short_hash(c.raw):
             raise IdMismatch(f"configuration {c.id}: id is not the hash of its triangle "
@@ -1513,8 +1615,8 @@ def check_certificate(obj, complete: bool = True) -> Summary:
         if c.id in ids:
             raise Duplicated(f"configuration {c.id} appears twice")
         ids.add(c.id)
-        check_geometry(c, grid)
-        content = (c.triangle, c.edges)
+        check_geometry(c, grid, cert.warp)
+        content = (c.triangle, c.edges, c.long)
         if content not in shared:   # same case keys in the same order: same answer
             shared[content] = configuration_cases(c, table, index, grid)
         f = shared[content]
@@ -1533,9 +1635,9 @@ def check_certificate(obj, complete: bool = True) -> Summary:
                           f"tan({show(cert.theta)} deg)")
     up = check_upper(cert, grid) if "upper" in cert.raw else None
     sha = check_counts_and_hash(cert)
-    derived = None if extra is None else len(own_enumeration(balance).configurations)
+    derived = None if extra is None else len(own_enumeration(balance, long).configurations)
     return Summary(sha, len(cert.configurations), len(cert.cases), cert.theta, cert.min_angle,
-                   up, balance, derived, extra)
+                   up, balance, derived, extra, cert.warp)
 
 
 def check_file(path: str, complete: bool = True) -> Summary:
@@ -1547,7 +1649,11 @@ def report(path: str, s: Summary) -> str:
         tail = "; completeness NOT checked (--listed-only)"
     else:
         tail = (f"; complete: all {s.derived} configurations of the checker's own "
-                f"enumeration (balance {s.balance}) are listed, {s.extra} listed ones extra")
+                f"enumeration (balance {s.balance}"
+                + (f", with the long edges of the {s.warp} rule" if s.warp != STANDARD else "")
+                + f") are listed, {s.extra} listed ones extra")
+    if s.warp != STANDARD:
+        tail += f"; model variant: warp rule {s.warp} (not the mesher's rule)"
     return (f"VERIFIED {path} sha256 {s.sha256}: {s.configurations} configurations, "
             f"{s.cases} cases, min angle >= {show(s.degrees)} deg "
             f"(smallest angle in [{show(s.min_angle[0])}, {show(s.min_angle[1])}])"
@@ -1557,7 +1663,9 @@ def report(path: str, s: Summary) -> str:
 
 
 def enumeration_line(e: Enumeration) -> str:
-    return (f"ENUMERATED balance {e.balance}: {e.neighbourhoods} neighbourhoods, "
+    return (f"ENUMERATED balance {e.balance[0]}"
+            + (" with long edges" if e.balance[1] else "")
+            + f": {e.neighbourhoods} neighbourhoods, "
             f"{len(e.configurations)} configurations (4 rotations) in "
             f"{e.nanoseconds // 10 ** 9}.{e.nanoseconds // 10 ** 7 % 100:02d} s")
 

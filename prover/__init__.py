@@ -5,6 +5,9 @@ Pipeline: :mod:`neighbourhood` (balanced neighbourhoods of a leaf) -> :mod:`fill
 (segment cases) -> :mod:`lemma` (endpoint lemma, sympy) -> :mod:`certify` (exact witnesses
 and angle tests, mpmath interval arctangent for the degrees) -> :mod:`search` (alpha bisection)
 -> :mod:`certificate` (JSON) -> :mod:`report`; :mod:`upper` certifies the largest angle.
+:mod:`warping` names the warping rules modelled (the standard one, the mesher's, and the
+``paper-long-edge`` reading of the paper); :mod:`paper_alpha` verifies symbolically why the
+paper's alpha is 0.309017.
 """
 from .api import BoundInfo, bound_for, parse_alpha
 from .cases import CaseSet
@@ -15,10 +18,12 @@ from .neighbourhood import BALANCE_MODES, neighbourhoods
 from .search import AlphaSearch
 from .stencils import quad_split, stencil
 from .upper import UpperBoundError, UpperResult, certify_upper
+from .warping import PAPER_LONG_EDGE, READINGS, STANDARD, WARPS
 
 __all__ = [
     "AlphaSearch", "BALANCE_MODES", "BoundInfo", "CaseSet", "CertificationError",
-    "Configuration", "Coverage", "CoversInputError", "Result", "bound_for", "certify",
-    "enumerate_configurations", "neighbourhoods", "parse_alpha", "parse_configuration",
-    "quad_split", "stencil", "UpperBoundError", "UpperResult", "certify_upper",
+    "Configuration", "Coverage", "CoversInputError", "PAPER_LONG_EDGE", "READINGS",
+    "Result", "STANDARD", "WARPS", "bound_for", "certify", "enumerate_configurations",
+    "neighbourhoods", "parse_alpha", "parse_configuration", "quad_split", "stencil",
+    "UpperBoundError", "UpperResult", "certify_upper",
 ]

@@ -23,6 +23,7 @@ import numpy as np
 
 from .lattice import UNIT
 from .stencils import PATTERNS, stencil
+from .warping import STANDARD, check_warp, same_edge_warps, warp_vectors
 
 
 def canonical_rotation(descs):
@@ -42,19 +43,23 @@ def _vertex_options(ref, signs, config):
     i = ref[1]
     if signs[i] != 0:
         return [("fixed", tri[i])]
-    return [("warp", tri[i], e) for e in config.edges[i]]
+    return [("warp", tri[i], e) for e in warp_vectors(config, i)]
 
 
 def _all_warp(key) -> bool:
     return all(d[0] == "warp" for d in key)
 
 
-def case_keys(config, signs, keep_all_zero: bool):
-    """Every case key that ``config`` under sign pattern ``signs`` produces."""
+def case_keys(config, signs, keep_all_zero: bool, warp: str = STANDARD):
+    """Every case key that ``config`` under sign pattern ``signs`` produces (under the
+    ``paper-long-edge`` rule, long own edges warp twice as far and no two vertices warp
+    along the same edge: :mod:`prover.warping`)."""
     out = []
     for tri_refs in stencil(signs, keep_all_zero):
         options = [_vertex_options(r, signs, config) for r in tri_refs]
         out.extend(map(canonical_rotation, itertools.product(*options)))
+    if check_warp(warp).no_double:
+        out = [k for k in out if not same_edge_warps(k)]
     return out
 
 
@@ -67,18 +72,20 @@ class CaseSet:
     per_config: list      # per configuration: sorted array of case positions
 
     @classmethod
-    def build(cls, configs, keep_all_zero: bool) -> "CaseSet":
-        return cls.build_both(configs)[1 if keep_all_zero else 0]
+    def build(cls, configs, keep_all_zero: bool, warp: str = STANDARD) -> "CaseSet":
+        return cls.build_both(configs, warp)[1 if keep_all_zero else 0]
 
     @classmethod
-    def build_both(cls, configs) -> tuple["CaseSet", "CaseSet"]:
+    def build_both(cls, configs, warp: str = STANDARD) -> tuple["CaseSet", "CaseSet"]:
         """The case sets for dropped and for kept all-zero triangles, in one pass: only
         the all-zero pattern yields cases whose three vertices all warp.
 
         The keys of one stencil triangle depend only on its vertices' option lists, which
         recur across configurations: each distinct tuple of option lists is expanded once
         (as provisional case numbers), and a configuration's cases are the union of those
-        sets."""
+        sets.  Under a rule with ``no_double`` (``paper-long-edge``) a key with two
+        vertices warping along the edge between them is left out."""
+        no_double = check_warp(warp).no_double
         templates = [(s, refs) for s in PATTERNS for refs in stencil(s, True)]
         number: dict = {}        # case key -> provisional number
         expanded: dict = {}      # tuple of option lists -> frozenset of numbers
@@ -91,7 +98,8 @@ class CaseSet:
                 if got is None:
                     got = expanded[options] = frozenset(
                         number.setdefault(k, len(number))
-                        for k in map(canonical_rotation, itertools.product(*options)))
+                        for k in map(canonical_rotation, itertools.product(*options))
+                        if not (no_double and same_edge_warps(k)))
                 mine |= got
             per.append(mine)
         keys = list(number)

@@ -15,7 +15,9 @@ class UsageError(Exception):
 
 def _cmd_prove(args) -> int:
     from .pipeline import prove
-    run = prove(Path(args.outdir), quiet=args.quiet, check=args.check)
+    from .warping import WARPS
+    run = prove(Path(args.outdir), quiet=args.quiet, check=args.check,
+                warps=WARPS if args.warp == "all" else (args.warp,))
     return run.check_status
 
 
@@ -83,6 +85,9 @@ def build_parser() -> argparse.ArgumentParser:
     pr.add_argument("--check", action="store_true",
                     help="run certificates/check.py on every certificate as soon as it is "
                          "written, overlapping the rest of the run")
+    pr.add_argument("--warp", choices=("all", "standard", "paper-long-edge"), default="all",
+                    help="warping rule(s) to prove: the standard one (the mesher's, which "
+                         "also writes REPORT.md) and/or the paper-long-edge model variant")
     pr.set_defaults(func=_cmd_prove)
     cv = sub.add_parser("covers", help="are these local configurations covered?")
     cv.add_argument("file")

@@ -12,6 +12,12 @@ vertices are the unions of per-neighbour contributions over the product of their
 Configurations are canonicalised under the four rotations of the square, the symmetries
 that commute with the stencil (``lattice.ROTATIONS``): every output triangle of a real
 configuration is then, rotated, literally an output triangle of a listed one.
+
+Under the ``paper-long-edge`` warping rule (:mod:`prover.warping`) a configuration also
+records, at each vertex, which of the triangle's own edges are half of a split leaf side
+that starts at that vertex (``long``; every such edge at the vertex for the exploratory
+``long-edge-any`` readings), rotated with the rest; under the standard rule ``long`` is
+empty.
 """
 from __future__ import annotations
 
@@ -23,23 +29,28 @@ from functools import lru_cache
 from . import fill
 from .lattice import ROTATIONS, UNIT, apply_point, apply_vector, det
 from .neighbourhood import LEAF, Square, neighbourhoods
+from .warping import STANDARD, check_warp
 
 
 @dataclass(frozen=True, order=True)
 class Configuration:
     """A background triangle (right-angle vertex first, counter-clockwise) and the
-    sorted tuple of background edge vectors at each of its vertices, in lattice units."""
+    sorted tuple of background edge vectors at each of its vertices, in lattice units;
+    ``long`` (only under a long-edge reading of the warping rule) the sorted edges per
+    vertex that are half of a split leaf side starting there."""
 
     triangle: tuple
     edges: tuple
+    long: tuple = ()
 
     def transformed(self, sym) -> "Configuration":
-        return Configuration(*_image(self.triangle, self.edges, sym))
+        return Configuration(*_image(self.triangle, self.edges, sym, self.long))
 
     def canonical(self) -> "Configuration":
         """The smallest image under the rotations (not the reflections: they do not
         commute with the stencil's quadrilateral rule)."""
-        return Configuration(*_smallest_image(self.triangle, self.edges, ROTATIONS))
+        return Configuration(*_smallest_image(self.triangle, self.edges, ROTATIONS,
+                                              self.long))
 
     @property
     def kind(self) -> str:
@@ -60,25 +71,27 @@ def _edges_image(sym, es):
     return tuple(sorted(apply_vector(sym, e) for e in es))
 
 
-def _image(triangle, edges, sym):
-    """``(triangle, edges)`` of the image under ``sym`` (any lattice symmetry of the
-    leaf), kept counter-clockwise with the right angle first; memoised per point and
+def _image(triangle, edges, sym, long=()):
+    """``(triangle, edges, long)`` of the image under ``sym`` (any lattice symmetry of
+    the leaf), kept counter-clockwise with the right angle first; memoised per point and
     per edge star, which repeat across configurations."""
     tri = [_point_image(sym, p) for p in triangle]
     eds = [_edges_image(sym, es) for es in edges]
+    lng = [_edges_image(sym, es) for es in long]
     if det(sym) < 0:
         tri = [tri[0], tri[2], tri[1]]
         eds = [eds[0], eds[2], eds[1]]
-    return tuple(tri), tuple(eds)
+        lng = [lng[0], lng[2], lng[1]] if lng else lng
+    return tuple(tri), tuple(eds), tuple(lng)
 
 
-def _smallest_image(triangle, edges, syms):
-    """``min(_image(triangle, edges, s) for s in syms)``: images compare by triangle
-    first, so the edge stars are mapped only under the symmetries whose triangle image
-    is the smallest."""
+def _smallest_image(triangle, edges, syms, long=()):
+    """``min(_image(triangle, edges, s, long) for s in syms)``: images compare by
+    triangle first, so the edge stars are mapped only under the symmetries whose triangle
+    image is the smallest."""
     tris = [_triangle_image(triangle, s) for s in syms]
     low = min(tris)
-    return min(_image(triangle, edges, s) for s, t in zip(syms, tris) if t == low)
+    return min(_image(triangle, edges, s, long) for s, t in zip(syms, tris) if t == low)
 
 
 def _triangle_image(triangle, sym):
@@ -86,7 +99,10 @@ def _triangle_image(triangle, sym):
     return (tri[0], tri[2], tri[1]) if det(sym) < 0 else tuple(tri)
 
 
-def _configurations_of(patch: tuple[Square, ...], mode: str):
+def _configurations_of(patch: tuple[Square, ...], mode: str, warp: str = STANDARD):
+    """Every configuration of the triangles of ``L`` in neighbourhood ``patch``: per
+    vertex the edge stars, then (under a long-edge reading of ``warp``) the long edges."""
+    scope = check_warp(warp).long
     leaf = Square(*LEAF)
     known = patch + (leaf,)
     q_states = {q: fill.states(q, known) for q in patch}
@@ -98,32 +114,44 @@ def _configurations_of(patch: tuple[Square, ...], mode: str):
             edges[k] = fill.edges_at(q, st, v, known)
         return edges[k]
 
+    def contribution(q, st, tri):
+        """What leaf ``q`` in state ``st`` adds at the vertices of ``tri``: the edges per
+        vertex, then (long-edge readings only) the long edges per vertex."""
+        out = tuple(edges_at(q, st, v) for v in tri)
+        if scope is None:
+            return out
+        targets = tri if scope == "own" else None
+        return out + tuple(fill.long_edges_at(q, st, v, targets, known) for v in tri)
+
     for lstate in fill.states(leaf, known):
         for tri in fill.triangles(leaf, lstate, known):
-            base = [set(fill.edges_at(leaf, lstate, v, known)) for v in tri]
+            base = contribution(leaf, lstate, tri)
             options = []
             for q in patch:
                 if not any(q.touches(Square(v[0], v[1], 0)) for v in tri):
                     continue
-                contribs = {tuple(edges_at(q, st, v) for v in tri) for st in q_states[q]}
-                contribs.discard((frozenset(),) * 3)
+                contribs = {contribution(q, st, tri) for st in q_states[q]}
+                contribs.discard((frozenset(),) * len(base))
                 if contribs:
                     options.append(sorted(contribs, key=lambda c: [sorted(x) for x in c]))
             for choice in itertools.product(*options):
                 stars = [set(b) for b in base]
                 for contrib in choice:
-                    for i in range(3):
+                    for i in range(len(base)):
                         stars[i] |= contrib[i]
-                yield Configuration(tri, tuple(tuple(sorted(s)) for s in stars))
+                stars = tuple(tuple(sorted(s)) for s in stars)
+                yield Configuration(tri, stars[:3], stars[3:])
 
 
-def enumerate_configurations(mode: str) -> tuple[list[Configuration], dict]:
-    """All canonical configurations under ``mode``, sorted, with counts per class."""
+def enumerate_configurations(mode: str, warp: str = STANDARD) -> tuple[list[Configuration], dict]:
+    """All canonical configurations under ``mode`` (and warping rule ``warp``), sorted,
+    with counts per class."""
+    check_warp(warp)
     seen = set()
     patches = 0
     for patch in neighbourhoods(mode):
         patches += 1
-        seen.update(_configurations_of(patch, mode))
+        seen.update(_configurations_of(patch, mode, warp))
     configs = sorted({c.canonical() for c in seen})
     stats = {"neighbourhoods": patches, "configurations": len(configs),
              "by_kind": dict(sorted(Counter(c.kind for c in configs).items()))}
