@@ -12,17 +12,17 @@ from prover.cases import CaseSet, _all_warp, case_keys, scaled_endpoints
 from prover.certify import (Witness, corner_products, exact_claims, smaller_angle,
                             worst_per_config)
 from prover.enumeration import Configuration
-from prover.lattice import SYMMETRIES
+from prover.lattice import ROTATIONS
 from prover.pipeline import PAPER_ALPHA, Checks, case_set, enumeration
 from prover.stencils import PATTERNS
 
 
-def test_canonical_is_the_smallest_image_under_every_symmetry():
+def test_canonical_is_the_smallest_image_under_every_rotation():
     configs = enumeration("corner")[0]
     for c in configs[::97]:
-        for s in SYMMETRIES:
+        for s in ROTATIONS:
             image = c.transformed(s)
-            assert image.canonical() == min(image.transformed(q) for q in SYMMETRIES) == c
+            assert image.canonical() == min(image.transformed(q) for q in ROTATIONS) == c
 
 
 def test_case_sets_equal_the_union_of_case_keys():
