@@ -86,6 +86,13 @@ class CaseSet:
         sets.  Under a rule with ``no_double`` (``paper-long-edge``) a key with two
         vertices warping along the edge between them is left out."""
         no_double = check_warp(warp).no_double
+        kept: dict = {}          # case key -> not excluded (decided once per key)
+
+        def keeps(k) -> bool:
+            got = kept.get(k)
+            if got is None:
+                got = kept[k] = not same_edge_warps(k)
+            return got
         templates = [(s, refs) for s in PATTERNS for refs in stencil(s, True)]
         number: dict = {}        # case key -> provisional number
         expanded: dict = {}      # tuple of option lists -> frozenset of numbers
@@ -99,7 +106,7 @@ class CaseSet:
                     got = expanded[options] = frozenset(
                         number.setdefault(k, len(number))
                         for k in map(canonical_rotation, itertools.product(*options))
-                        if not (no_double and same_edge_warps(k)))
+                        if not no_double or keeps(k))
                 mine |= got
             per.append(mine)
         keys = list(number)
