@@ -34,14 +34,16 @@ $(BSTAMP): $(STAMP)
 	$(PIP) install -c constraints.txt -e ".[bench]"
 	@touch $@
 
-# The checker runs on the two cores, one process per certificate, largest first;
-# certificates/paper-long-edge/ holds the certificates of the paper-long-edge model variant.
-CHECK = ls -S certificates/*-alpha-*.json certificates/paper-long-edge/*-alpha-*.json \
-	| xargs -P 2 -n 1 $(PY) certificates/check.py
+# The checker runs as two processes, one per balance mode, each checking all of its mode's
+# certificates (certificates/paper-long-edge/ holds the paper-long-edge model variant's):
+# its enumeration and covering answers are then shared across alphas.
+CHECK = $(PY) certificates/check.py certificates/corner-*.json certificates/paper-long-edge/corner-*.json & \
+	pid=$$!; $(PY) certificates/check.py certificates/edge-*.json certificates/paper-long-edge/edge-*.json; \
+	rc=$$?; wait $$pid && exit $$rc
 
-# `prove --check` runs the same checker on each certificate as soon as it is written.
 prove: $(STAMP)
-	$(PY) -m prover prove --check
+	$(PY) -m prover prove
+	@$(CHECK)
 
 check: $(STAMP)
 	@$(CHECK)
