@@ -833,7 +833,9 @@ def configuration_cases(c: Config, table: dict, index: dict, grid: Grid) -> set:
     Es = tuple(tuple(es) for es in Es)
     no_double = c.long is not None
     found = set()
-    for signs, combo in configuration_keys(Ts, Es, tuple(sorted(table)), no_double):
+    for signs, combo in configuration_keys(Ts, Es, no_double):
+        if signs not in table:
+            continue
         n = index.get(combo)
         if n is None:
             strs = grid.strings(min(rotations(combo)))
@@ -850,16 +852,16 @@ _COVERING: dict = {}
 
 
 @lru_cache(maxsize=None)
-def configuration_keys(Ts: tuple, Es: tuple, patterns: tuple, no_double: bool = False) -> tuple:
+def configuration_keys(Ts: tuple, Es: tuple, no_double: bool = False) -> tuple:
     """Every ``(sign pattern, case key)`` of the triangle ``Ts`` with the warp vectors
-    ``Es`` (integer points) under the stencil, for the given sign patterns; with
-    ``no_double``, not those where two vertices warp along the edge between them
-    (:func:`warps_towards_each_other`).  Cached: the
-    certificates of one enumeration at several alphas ask for the same keys."""
-    keep = (0, 0, 0) in patterns
+    ``Es`` (integer points) under the stencil, over all 27 sign patterns (the all-zero
+    one kept: a certificate that drops it skips those keys); with ``no_double``, not
+    those where two vertices warp along the edge between them
+    (:func:`warps_towards_each_other`).  Cached: the certificates of one enumeration,
+    at every alpha and under both all-zero policies, ask for the same keys."""
     out = []
-    for signs in patterns:
-        for refs in stencil(signs, keep):
+    for signs in PATTERNS:
+        for refs in stencil(signs, True):
             options = []
             for ref in refs:
                 if ref[0] == "c":
