@@ -70,6 +70,7 @@ class Run:
     variant_searches: dict = field(default_factory=dict)
     variant_results: dict = field(default_factory=dict)
     variant_uppers: dict = field(default_factory=dict)
+    configurations: dict = field(default_factory=dict)  # mode -> configurations (report)
 
 
 def prove_variant(run: Run, warp: str, mode: str, outdir: Path, quiet: bool) -> None:
@@ -116,6 +117,7 @@ def prove_mode(mode: str, outdir: Path, quiet: bool, warps=WARPS) -> Run:
     bar.advance()
     bar.close()
     run.stats[mode] = stats
+    run.configurations[mode] = configs
     t1 = time.perf_counter()
     run.phases["enumeration and cases"] = t1 - t0
     bar = Progress(f"bisect alpha {mode} (tol 1e-6)", 2 * 20, quiet)
@@ -213,7 +215,8 @@ def prove(outdir: Path, quiet: bool = False, out=sys.stdout, jobs: int = 2,
     run = Run()
     for part in parts:
         for name in ("stats", "keys", "searches", "results", "uppers", "variant_stats",
-                     "variant_keys", "variant_searches", "variant_results", "variant_uppers"):
+                     "variant_keys", "variant_searches", "variant_results", "variant_uppers",
+                     "configurations"):
             getattr(run, name).update(getattr(part, name))
         run.files += part.files
         for k, v in part.phases.items():

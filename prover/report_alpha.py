@@ -32,8 +32,27 @@ def _limiting_rows(keys, res, formula, name):
     return rows
 
 
-def section(run, outdir: Path, draw_case=None) -> list[str]:
-    """Markdown lines of the section (figures drawn into ``outdir/figures``)."""
+def variant_figures(run, figs: Path):
+    """``(name, figure job, markdown line)`` of the variant's limiting case at the paper's
+    alpha (corner, drop), drawn by :mod:`prover.report`."""
+    from .pipeline import PAPER_ALPHA, policy_name
+    from .report import case_figure
+    out = []
+    for (warp, mode, keep, alpha), res in sorted(run.variant_results.items()):
+        if alpha == PAPER_ALPHA and not keep and res.certified and mode == "corner":
+            keys = run.variant_keys[(warp, mode, keep)]
+            k = res.limiting[0]
+            name = f"limiting-{warp}-{mode}-{policy_name(keep)}-{float(alpha):.6f}.png"
+            job = case_figure(figs / name, keys[k], alpha, res.witnesses[k],
+                              f"{warp} {mode}/{policy_name(keep)} alpha={float(alpha):.6f} "
+                              f"case {case_id(keys[k])}")
+            out.append((name, job, f"![limiting case of {warp}](figures/{name})\n"))
+    return out
+
+
+def section(run, outdir: Path) -> list[str]:
+    """Markdown lines of the section (the readings table from ``outdir``; its figure is
+    listed by :func:`variant_figures`)."""
     from .pipeline import PAPER_ALPHA, certificate_name, policy_name
     L = ["## Why the paper's alpha is 0.309017\n"]
     w = L.append
@@ -106,16 +125,8 @@ def section(run, outdir: Path, draw_case=None) -> list[str]:
       + (" Their certified largest angles: "
          + "; ".join(f"{m}/{policy_name(k)} at {float(a):.6f}: <= {float(u.degrees):.6f} deg"
                      for (_, m, k, a), u in uppers) + "." if uppers else "") + "\n")
-    if draw_case is not None:
-        for (warp, mode, keep, alpha), res in sorted(run.variant_results.items()):
-            if alpha == PAPER_ALPHA and not keep and res.certified and mode == "corner":
-                keys = run.variant_keys[(warp, mode, keep)]
-                k = res.limiting[0]
-                name = f"limiting-{warp}-{mode}-{policy_name(keep)}-{float(alpha):.6f}.png"
-                draw_case(outdir / "figures" / name, keys[k], alpha, res.witnesses[k],
-                          f"{warp} {mode}/{policy_name(keep)} alpha={float(alpha):.6f} "
-                          f"case {case_id(keys[k])}")
-                w(f"![limiting case of {warp}](figures/{name})\n")
+    for name, _, line in variant_figures(run, outdir / "figures"):
+        w(line)
     path = outdir / READINGS_FILE
     if path.exists():
         data = json.loads(path.read_text())
