@@ -8,7 +8,7 @@ from concurrent.futures import ProcessPoolExecutor
 from fractions import Fraction
 from pathlib import Path
 
-from . import figures
+from . import figures, memo
 from .cases import scaled_endpoints
 from .certificate import case_id, tools
 from .lattice import UNIT
@@ -103,34 +103,79 @@ def load_checker():
     import sys
     name = "certificate_check"
     if name not in sys.modules:
-        path = Path(__file__).resolve().parent.parent / "certificates" / "check.py"
-        spec = importlib.util.spec_from_file_location(name, path)
+        spec = importlib.util.spec_from_file_location(name, CHECKER)
         mod = importlib.util.module_from_spec(spec)
         sys.modules[name] = mod          # its dataclasses look their module up
         spec.loader.exec_module(mod)
     return sys.modules[name]
 
 
-def compare_enumerations(mode: str, configs=None) -> dict:
+def set_digest(configurations) -> str:
+    """SHA-256 of a set of configurations in the checker's canonical form (sorted)."""
+    return memo.key_of("configurations", sorted(configurations))
+
+
+CHECKER = Path(__file__).resolve().parent.parent / "certificates" / "check.py"
+
+
+def _checker_key(mode: str) -> str:
+    return memo.key_of(CHECKER.read_bytes(), mode)
+
+
+def checker_enumeration(mode: str) -> dict:
+    """The checker's own enumeration of a balance mode (:func:`own_enumeration` of
+    ``certificates/check.py``) summarised: neighbourhoods, configurations and the
+    :func:`set_digest` of its configurations; cached by the checker's source and the mode."""
+    def compute():
+        own = load_checker().own_enumeration(mode)
+        return {"neighbourhoods": own.neighbourhoods, "configurations": len(own.configurations),
+                "digest": set_digest(set(own.configurations))}
+    return memo.memo("checker-enumeration", _checker_key(mode), compute)
+
+
+def eight_symmetries(configs) -> int:
+    """How many classes the configurations form under all 8 symmetries of the square;
+    cached by the configurations and the source of their transformation."""
+    from . import enumeration, lattice
+    from .lattice import SYMMETRIES
+    data = sorted((c.triangle, c.edges, c.long) for c in configs)
+    return memo.memo("eight-symmetries", memo.key_of(memo.source(enumeration, lattice), data),
+                     lambda: len({min(c.transformed(s) for s in SYMMETRIES) for c in configs}))
+
+
+def compare_enumerations(mode: str, configs=None, checker: dict | None = None) -> dict:
     """The prover's and the checker's enumerations of one balance mode, side by side:
     sizes, the prover's size under all eight symmetries (the former canonical form), and
     the configurations only one of them finds.  ``configs``: the prover's configurations
-    (as the run found them; enumerated again when not given)."""
+    (as the run found them; enumerated again when not given); ``checker``: the
+    :func:`checker_enumeration` of the mode.  When the two sets' digests agree the sets
+    are equal; otherwise the checker's set is enumerated again to list the differences."""
     from .enumeration import Configuration
-    from .lattice import SYMMETRIES
     check = load_checker()
     if configs is None:
         from .pipeline import enumeration
         configs = enumeration(mode)[0]
-    own = check.own_enumeration(mode)
+    checker = checker or checker_enumeration(mode)
     prover = {check.canonical((c.triangle, c.edges)) for c in configs}
-    checker = set(own.configurations)
-    eight = {min(c.transformed(s) for s in SYMMETRIES) for c in configs}
-    return {"prover": len(configs), "prover_8": len(eight), "checker": len(checker),
-            "checker_neighbourhoods": own.neighbourhoods, "seconds": own.nanoseconds / 1e9,
-            "both": len(prover & checker),
-            "prover_only": sorted(Configuration(*c) for c in prover - checker),
-            "checker_only": sorted(Configuration(*c) for c in checker - prover)}
+    if set_digest(prover) == checker["digest"]:
+        theirs = prover
+    else:
+        theirs = set(check.own_enumeration(mode).configurations)
+    return {"prover": len(configs), "prover_8": eight_symmetries(configs),
+            "checker": checker["configurations"],
+            "checker_neighbourhoods": checker["neighbourhoods"],
+            "both": len(prover & theirs),
+            "prover_only": sorted(Configuration(*c) for c in prover - theirs),
+            "checker_only": sorted(Configuration(*c) for c in theirs - prover)}
+
+
+def lemma_table() -> dict:
+    """:func:`prover.lemma.describe` as text, cached by the lemma's source and sympy."""
+    import importlib.metadata as md
+    from . import lemma
+    return memo.memo("lemma-describe", memo.key_of(memo.source(lemma), md.version("sympy")),
+                     lambda: {name: {k: str(v) for k, v in co.items()}
+                              for name, co in describe().items()})
 
 
 def limiting_figures(run, figs: Path):
@@ -165,24 +210,26 @@ def write_report(run, outdir: Path, jobs: int = 2):
     pictures = ([stencils_figure(figs / "stencils.png"), search_figure(figs / "alpha-search.png", run)]
                 + [job for _, job, _ in limiting] + [job for _, job, _ in variant_figures(run, figs)])
     configurations = getattr(run, "configurations", {})
-    if jobs > 1:
+    checkers = {m: memo.lookup("checker-enumeration", _checker_key(m)) for m in BALANCE_MODES}
+    missing = [m for m, c in checkers.items() if c is None]
+    stale = figures.stale(pictures)
+    if jobs > 1 and (missing or stale):
         with ProcessPoolExecutor(max_workers=jobs) as ex:
-            compared = {m: ex.submit(compare_enumerations, m, configurations.get(m))
-                        for m in BALANCE_MODES}
-            rendered = figures.render_all(pictures, ex)
-            text = _report_text(run, outdir, {m: f.result for m, f in compared.items()}, limiting,
-                                section)
+            enumerated = {m: ex.submit(checker_enumeration, m) for m in missing}
+            rendered = figures.render_all(stale, ex)
+            text = _report_text(run, outdir, lambda m: compare_enumerations(
+                m, configurations.get(m), checkers[m] or enumerated[m].result()), limiting, section)
             for f in rendered:
                 f.result()
     else:
-        figures.render_all(pictures)
-        text = _report_text(run, outdir, {m: (lambda m=m: compare_enumerations(m, configurations.get(m)))
-                                  for m in BALANCE_MODES}, limiting, section)
+        figures.render_all(stale)
+        text = _report_text(run, outdir, lambda m: compare_enumerations(
+            m, configurations.get(m), checkers[m]), limiting, section)
     (outdir / "REPORT.md").write_text(text)
 
 
 def _report_text(run, outdir, compared, limiting, section) -> str:
-    """The markdown; ``compared[mode]()`` gives :func:`compare_enumerations` of a mode."""
+    """The markdown; ``compared(mode)`` gives :func:`compare_enumerations` of a mode."""
     from .pipeline import PAPER_ALPHA, certificate_name, policy_name
     L = []
     w = L.append
@@ -273,7 +320,7 @@ def _report_text(run, outdir, compared, limiting, section) -> str:
       "| checker: neighbourhoods | checker: configurations | in both | prover only "
       "(the checker finds them unrealisable) | checker only (missing: FAILED) |")
     w("|---|---|---|---|---|---|---|---|---|")
-    comparisons = {mode: compared[mode]() for mode in BALANCE_MODES}
+    comparisons = {mode: compared(mode) for mode in BALANCE_MODES}
     for mode, cmp in comparisons.items():
         w(f"| {mode} | {run.stats[mode]['neighbourhoods']} | {cmp['prover']} | "
           f"{cmp['prover_8']} | {cmp['checker_neighbourhoods']} | {cmp['checker']} | "
@@ -296,7 +343,7 @@ def _report_text(run, outdir, compared, limiting, section) -> str:
       "each square:\n")
     w("| polynomial | s0^2 | s1^2 | s2^2 |")
     w("|---|---|---|---|")
-    for name, co in describe().items():
+    for name, co in lemma_table().items():
         w(f"| {name} | `{co['s0^2']}` | `{co['s1^2']}` | `{co['s2^2']}` |")
     w("\nso every polynomial is concave or affine in each parameter and its minimum over the "
       "box is at a corner. The prover instantiates these coefficients for every case with "

@@ -7,7 +7,7 @@ import json
 from fractions import Fraction
 from pathlib import Path
 
-from . import paper_alpha as P
+from . import memo
 from .certificate import case_id
 from .warping import PAPER_LONG_EDGE, READINGS
 
@@ -19,14 +19,47 @@ def _exact_tangent(witness) -> Fraction:
     return Fraction(witness.cross, witness.dot)
 
 
+def _sympy_key(*data) -> str:
+    """Cache key of a sympy result: :mod:`prover.paper_alpha`'s and the lattice's sources,
+    the sympy version and ``data``."""
+    import importlib.metadata as md
+    from . import lattice
+    here = Path(__file__).resolve().parent
+    return memo.key_of((here / "paper_alpha.py").read_bytes(), memo.source(lattice),
+                       md.version("sympy"), *data)
+
+
+def facts() -> list[tuple]:
+    """``(claim, evidence, holds)`` of :func:`prover.paper_alpha.facts` (cached by the
+    exact inputs: the facts have none but the code and sympy)."""
+    def compute():
+        from . import paper_alpha as P
+        return [[f.claim, f.evidence, bool(f.holds)] for f in P.facts()]
+    return [tuple(f) for f in memo.memo("paper-alpha-facts", _sympy_key("facts"), compute)]
+
+
+def _tangent_check(key, corner, vertex, formula: str, alpha: Fraction):
+    """``(tangent as text, identically the formula?, the formula's exact value at alpha)``
+    of :mod:`prover.paper_alpha` (``formula``: the name of one of its formulas), cached by
+    the case, the endpoint combination, the vertex, the formula and alpha."""
+    def compute():
+        from . import paper_alpha as P
+        f = getattr(P, formula)
+        v = P.value_at(f, alpha)
+        return [str(P.case_tangent(key, corner, vertex)), bool(P.matches(key, corner, vertex, f)),
+                f"{v.numerator}/{v.denominator}"]
+    tan, same, value = memo.memo("paper-alpha-case", _sympy_key(
+        "case", key, tuple(corner), vertex, formula, alpha), compute)
+    return tan, same, Fraction(value)
+
+
 def _limiting_rows(keys, res, formula, name):
     """One table row per limiting case: symbolic tangent, identity, exact value."""
     rows = []
     for k in res.limiting:
         w = res.witnesses[k]
-        tan = P.case_tangent(keys[k], w.corner, w.vertex)
-        same = P.matches(keys[k], w.corner, w.vertex, formula)
-        exact = _exact_tangent(w) == P.value_at(formula, res.alpha)
+        tan, same, value = _tangent_check(keys[k], w.corner, w.vertex, formula, res.alpha)
+        exact = _exact_tangent(w) == value
         rows.append(f"| {name} | `{case_id(keys[k])}` | `{keys[k]}` | `{tan}` | "
                     f"{'yes' if same else 'NO'} | {'yes' if exact else 'NO'} |")
     return rows
@@ -62,8 +95,8 @@ def section(run, outdir: Path) -> list[str]:
       "(sympy) and against the prover's own cases.\n")
     w("| claim | sympy | holds |")
     w("|---|---|---|")
-    for f in P.facts():
-        w(f"| {f.claim} | `{f.evidence}` | {'yes' if f.holds else 'NO'} |")
+    for claim, evidence, holds in facts():
+        w(f"| {claim} | `{evidence}` | {'yes' if holds else 'NO'} |")
     w("")
     w("**The prover's limiting cases.** For each limiting case at alpha = 0.309017 (drop), "
       "the tangent of its witness angle as a function of alpha (its segment ends are "
@@ -74,11 +107,11 @@ def section(run, outdir: Path) -> list[str]:
     w("|---|---|---|---|---|---|")
     for (mode, keep, alpha), res in sorted(run.results.items()):
         if alpha == PAPER_ALPHA and not keep and res.certified:
-            L.extend(_limiting_rows(run.keys[(mode, keep)], res, P.INCREASING,
+            L.extend(_limiting_rows(run.keys[(mode, keep)], res, "INCREASING",
                                     f"standard {mode}: a/(2a^2+3a+2)"))
     for (warp, mode, keep, alpha), res in sorted(run.variant_results.items()):
         if alpha == PAPER_ALPHA and not keep and res.certified:
-            L.extend(_limiting_rows(run.variant_keys[(warp, mode, keep)], res, P.DECREASING,
+            L.extend(_limiting_rows(run.variant_keys[(warp, mode, keep)], res, "DECREASING",
                                     f"{warp} {mode}: (1-2a-2a^2)/(1+3a)"))
     w("")
     w("**The reading that produces the decreasing case.** The paper's Fig. 4(a) discusses "

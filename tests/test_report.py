@@ -1,0 +1,131 @@
+"""The report's shortcuts against what they replace: a figure is re-rendered exactly when
+its inputs change, cached results are recomputed when any input changes, and the
+enumeration comparison finds a difference the digest shortcut would hide."""
+from __future__ import annotations
+
+import json
+from fractions import Fraction
+
+import pytest
+
+from prover import figures, memo
+from prover.certify import Witness
+from prover.report import (case_figure, checker_enumeration, compare_enumerations,
+                           eight_symmetries, lemma_table, set_digest, load_checker)
+from prover.report_alpha import facts
+from prover.lemma import describe
+
+KEY = (("cut", (0, 0), (8, 0)), ("fixed", (8, 8)), ("warp", (0, 8), (0, -8)))
+WITNESS = Witness(corner=(0, 1, 1), vertex=1, cross=1, dot=1,
+                  enclosure=(Fraction(1, 3), Fraction(1, 2)))
+ALPHA = Fraction(309017, 10**6)
+
+
+@pytest.fixture
+def cache(tmp_path, monkeypatch):
+    monkeypatch.setenv("GRADEDMESH_CACHE_DIR", str(tmp_path / "cache"))
+    return tmp_path / "cache"
+
+
+def job(tmp_path, alpha=ALPHA, witness=WITNESS, title="a case"):
+    return case_figure(tmp_path / "case.png", KEY, alpha, witness, title)
+
+
+def test_a_figure_is_rendered_once_for_the_same_inputs(tmp_path):
+    first = job(tmp_path)
+    assert figures.stale([first]) == [first]                 # no file yet
+    figures.render_all([first])
+    assert figures.is_current(*first)
+    assert figures.png_text(first[0])[figures.KEY] == figures.digest(first[1], first[2])
+    assert figures.stale([job(tmp_path)]) == []              # same inputs, built again
+
+
+@pytest.mark.parametrize("change", [
+    {"alpha": Fraction(3, 10)},
+    {"witness": Witness((0, 1, 1), 2, 1, 1, WITNESS.enclosure)},
+    {"witness": Witness((0, 1, 1), 1, 1, 1, (Fraction(1, 3), Fraction(2, 3)))},
+    {"title": "another case"},
+])
+def test_a_figure_is_rendered_again_when_its_data_changes(tmp_path, change):
+    figures.render_all([job(tmp_path)])
+    before = (tmp_path / "case.png").read_bytes()
+    changed = job(tmp_path, **change)
+    assert figures.stale([changed]) == [changed]
+    figures.render_all([changed])
+    after = (tmp_path / "case.png").read_bytes()
+    assert after != before and figures.is_current(*changed)
+    assert not figures.is_current(*job(tmp_path))
+
+
+def test_a_figure_is_rendered_again_when_the_drawing_code_changes(tmp_path, monkeypatch):
+    first = job(tmp_path)
+    figures.render_all([first])
+    monkeypatch.setattr(figures, "_code_and_versions", lambda: b"other drawing code")
+    assert figures.stale([first]) == [first]
+
+
+def test_a_figure_without_its_digest_or_damaged_is_rendered_again(tmp_path):
+    first = job(tmp_path)
+    figures.render_all([first])
+    data = (tmp_path / "case.png").read_bytes()
+    (tmp_path / "case.png").write_bytes(data[:len(data) // 2])          # truncated
+    assert figures.stale([first]) == [first]
+    i = data.index(figures.KEY.encode())
+    (tmp_path / "case.png").write_bytes(data[:i] + b"X" + data[i + 1:])  # bad CRC
+    assert figures.stale([first]) == [first]
+    (tmp_path / "case.png").write_text("not a png")
+    assert figures.png_text(tmp_path / "case.png") == {}
+    figures.render_all([first])
+    assert figures.stale([first]) == []
+
+
+def test_memo_recomputes_when_the_key_or_the_record_changes(cache):
+    calls = []
+
+    def compute():
+        calls.append(1)
+        return {"n": len(calls)}
+
+    k = memo.key_of("inputs", 1)
+    assert memo.memo("t", k, compute) == {"n": 1}
+    assert memo.memo("t", k, compute) == {"n": 1} and len(calls) == 1      # cached
+    assert memo.memo("t", memo.key_of("inputs", 2), compute) == {"n": 2}   # new input
+    path = next(cache.glob(f"t-{k[:32]}.json"))
+    rec = json.loads(path.read_text())
+    path.write_text(json.dumps(dict(rec, key="0" * 64)))                  # foreign record
+    assert memo.memo("t", k, compute) == {"n": 3}
+    path.write_text("{")                                                   # unreadable
+    assert memo.memo("t", k, compute) == {"n": 4}
+
+
+def test_memo_off_computes_every_time(monkeypatch):
+    monkeypatch.setenv("GRADEDMESH_CACHE_DIR", "")
+    calls = []
+    for _ in range(2):
+        memo.memo("t", memo.key_of("x"), lambda: calls.append(1) or len(calls))
+    assert calls == [1, 1]
+
+
+def test_cached_sympy_results_equal_the_computed_ones(cache):
+    from prover import paper_alpha as P
+    want = [(f.claim, f.evidence, bool(f.holds)) for f in P.facts()]
+    assert facts() == want                      # computed and stored
+    assert facts() == want                      # read back
+    table = {name: {k: str(v) for k, v in co.items()} for name, co in describe().items()}
+    assert lemma_table() == table and lemma_table() == table
+
+
+def test_the_comparison_finds_a_configuration_one_enumeration_lacks(cache):
+    from prover.pipeline import enumeration
+    configs = enumeration("corner")[0]
+    checker = checker_enumeration("corner")
+    full = compare_enumerations("corner", configs, checker)
+    assert full["prover"] == full["checker"] == full["both"] == len(configs)
+    assert full["prover_only"] == full["checker_only"] == []
+    fewer = compare_enumerations("corner", configs[1:], checker)   # digests now differ
+    assert fewer["both"] == len(configs) - 1
+    assert fewer["prover_only"] == [] and fewer["checker_only"] == [configs[0]]
+    check = load_checker()
+    own = set(check.own_enumeration("corner").configurations)
+    assert checker["digest"] == set_digest(own) and checker["configurations"] == len(own)
+    assert eight_symmetries(configs) == full["prover_8"] < len(configs)
