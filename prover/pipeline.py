@@ -221,6 +221,10 @@ def prove(outdir: Path, quiet: bool = False, out=sys.stdout, jobs: int = 2,
         run.files += part.files
         for k, v in part.phases.items():
             run.phases[f"{k} (max over modes)"] = max(run.phases.get(f"{k} (max over modes)", 0), v)
+    for warp in warps:
+        if warp != STANDARD:          # what REPORT.md needs of it, beside its certificates
+            from .variant_summary import write as write_summary
+            write_summary(run, outdir, warp)
     t1 = time.perf_counter()
     run.phases["modes in parallel, wall"] = t1 - t0
     t2 = t1

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 from concurrent.futures import ProcessPoolExecutor
 from fractions import Fraction
+from functools import partial
 from pathlib import Path
 
 from . import figures, memo
@@ -203,12 +204,15 @@ def write_report(run, outdir: Path, jobs: int = 2):
     (the checker's enumeration of each balance mode, the stale figures) beside this one,
     none when ``jobs <= 1``."""
     from .neighbourhood import BALANCE_MODES
-    from .report_alpha import section, variant_figures
+    from .report_alpha import section, variant_figures, variant_tables
     figs = outdir / "figures"
     figs.mkdir(exist_ok=True)
     limiting = limiting_figures(run, figs)
+    variant = variant_tables(run, outdir)
     pictures = ([stencils_figure(figs / "stencils.png"), search_figure(figs / "alpha-search.png", run)]
-                + [job for _, job, _ in limiting] + [job for _, job, _ in variant_figures(run, figs)])
+                + [job for _, job, _ in limiting]
+                + [job for _, job, _ in variant_figures(variant, figs)])
+    section = partial(section, variant=variant)
     configurations = getattr(run, "configurations", {})
     checkers = {m: memo.lookup("checker-enumeration", _checker_key(m)) for m in BALANCE_MODES}
     missing = [m for m, c in checkers.items() if c is None]

@@ -6,6 +6,7 @@ from __future__ import annotations
 import json
 from fractions import Fraction
 from pathlib import Path
+from types import SimpleNamespace
 
 from . import memo
 from .certificate import case_id
@@ -65,9 +66,29 @@ def _limiting_rows(keys, res, formula, name):
     return rows
 
 
+def variant_tables(run, outdir: Path) -> SimpleNamespace:
+    """The ``variant_*`` tables the section reads: from :func:`prover.variant_summary.view`
+    of the run's own summary when it proved a variant, else of the summary stored beside
+    the variant's certificates in ``outdir`` (none: empty tables)."""
+    from . import variant_summary as V
+    from .warping import STANDARD, WARPS
+    out = SimpleNamespace(variant_keys={}, variant_searches={}, variant_results={},
+                          variant_uppers={})
+    for warp in WARPS:
+        if warp == STANDARD:
+            continue
+        proved = any(k[0] == warp for k in run.variant_searches)
+        data = V.summarise(run, outdir, warp) if proved else V.load(outdir, warp)
+        if data is not None:
+            for name, table in vars(V.view(data)).items():
+                getattr(out, name).update(table)
+    return out
+
+
 def variant_figures(run, figs: Path):
     """``(name, figure job, markdown line)`` of the variant's limiting case at the paper's
-    alpha (corner, drop), drawn by :mod:`prover.report`."""
+    alpha (corner, drop), drawn by :mod:`prover.report`; ``run``: its
+    :func:`variant_tables`."""
     from .pipeline import PAPER_ALPHA, policy_name
     from .report import case_figure
     out = []
@@ -83,9 +104,10 @@ def variant_figures(run, figs: Path):
     return out
 
 
-def section(run, outdir: Path) -> list[str]:
+def section(run, outdir: Path, variant=None) -> list[str]:
     """Markdown lines of the section (the readings table from ``outdir``; its figure is
-    listed by :func:`variant_figures`)."""
+    listed by :func:`variant_figures`); ``variant``: the :func:`variant_tables`."""
+    variant = variant_tables(run, outdir) if variant is None else variant
     from .pipeline import PAPER_ALPHA, certificate_name, policy_name
     L = ["## Why the paper's alpha is 0.309017\n"]
     w = L.append
@@ -109,9 +131,9 @@ def section(run, outdir: Path) -> list[str]:
         if alpha == PAPER_ALPHA and not keep and res.certified:
             L.extend(_limiting_rows(run.keys[(mode, keep)], res, "INCREASING",
                                     f"standard {mode}: a/(2a^2+3a+2)"))
-    for (warp, mode, keep, alpha), res in sorted(run.variant_results.items()):
+    for (warp, mode, keep, alpha), res in sorted(variant.variant_results.items()):
         if alpha == PAPER_ALPHA and not keep and res.certified:
-            L.extend(_limiting_rows(run.variant_keys[(warp, mode, keep)], res, "DECREASING",
+            L.extend(_limiting_rows(variant.variant_keys[(warp, mode, keep)], res, "DECREASING",
                                     f"{warp} {mode}: (1-2a-2a^2)/(1+3a)"))
     w("")
     w("**The reading that produces the decreasing case.** The paper's Fig. 4(a) discusses "
@@ -135,9 +157,9 @@ def section(run, outdir: Path) -> list[str]:
       "0.309017 both round to 5.659893 deg; the standard minimum is the larger).\n")
     w("| balance | all-zero | best alpha (bisection) | limiting cases of the final bracket | certified bound at the certificate's alpha | certificate |")
     w("|---|---|---|---|---|---|")
-    for (warp, mode, keep), (best, (slo, shi), _) in sorted(run.variant_searches.items()):
-        keys = run.variant_keys[(warp, mode, keep)]
-        certs = [(a, r) for (wp, m, k, a), r in sorted(run.variant_results.items())
+    for (warp, mode, keep), (best, (slo, shi), _) in sorted(variant.variant_searches.items()):
+        keys = variant.variant_keys[(warp, mode, keep)]
+        certs = [(a, r) for (wp, m, k, a), r in sorted(variant.variant_results.items())
                  if (wp, m, k) == (warp, mode, keep)]
         for alpha, res in certs or [(best, None)]:
             bound = (f">= {float(res.theta):.6f} at {float(alpha):.6f}" if res and res.certified
@@ -148,7 +170,7 @@ def section(run, outdir: Path) -> list[str]:
               f"({slo.slope:+.2f} deg/unit, {slo.bound:.6f}) / `{case_id(keys[shi.case])}` "
               f"({shi.slope:+.2f}, {shi.bound:.6f}) | {bound} | {name} |")
     w("")
-    uppers = sorted(run.variant_uppers.items())
+    uppers = sorted(variant.variant_uppers.items())
     w("`certificates/check.py` re-checks these certificates like the standard ones, with the "
       "variant's segments (claim 9 of its docstring: warp vector 2h along a long edge h, no "
       "two vertices warping along the edge between them, alpha < 1/3), and their "
@@ -158,7 +180,7 @@ def section(run, outdir: Path) -> list[str]:
       + (" Their certified largest angles: "
          + "; ".join(f"{m}/{policy_name(k)} at {float(a):.6f}: <= {float(u.degrees):.6f} deg"
                      for (_, m, k, a), u in uppers) + "." if uppers else "") + "\n")
-    for name, _, line in variant_figures(run, outdir / "figures"):
+    for name, _, line in variant_figures(variant, outdir / "figures"):
         w(line)
     path = outdir / READINGS_FILE
     if path.exists():

@@ -129,3 +129,55 @@ def test_the_comparison_finds_a_configuration_one_enumeration_lacks(cache):
     own = set(check.own_enumeration("corner").configurations)
     assert checker["digest"] == set_digest(own) and checker["configurations"] == len(own)
     assert eight_symmetries(configs) == full["prover_8"] < len(configs)
+
+
+def variant_run(outdir):
+    """A run with a small made-up paper-long-edge part and its certificate file."""
+    from types import SimpleNamespace as NS
+    from prover.pipeline import PAPER_ALPHA, Run
+    w = "paper-long-edge"
+    (outdir / w).mkdir(parents=True, exist_ok=True)
+    (outdir / w / "corner-drop-alpha-0.309017.json").write_text('{"a": 1}\n')
+    other = (("fixed", (0, 0)), ("fixed", (8, 0)), ("warp", (8, 8), (8, 0)))
+    run = Run()
+    for keep in (False, True):
+        run.variant_keys[(w, "corner", keep)] = [KEY, other]
+        run.variant_searches[(w, "corner", keep)] = (
+            PAPER_ALPHA, (NS(alpha=0.30, case=0, slope=10.5, bound=5.61),
+                          NS(alpha=0.31, case=1, slope=-3.25, bound=5.62)), [])
+    run.variant_results[(w, "corner", False, PAPER_ALPHA)] = NS(
+        alpha=PAPER_ALPHA, certified=True, theta=Fraction(5659893, 10**6), limiting=[0],
+        witnesses=[WITNESS, None])
+    run.variant_uppers[(w, "corner", False, PAPER_ALPHA)] = NS(degrees=Fraction(321, 2))
+    run.variant_results[(w, "corner", True, PAPER_ALPHA)] = NS(
+        alpha=PAPER_ALPHA, certified=False, theta=None, limiting=[], witnesses=[])
+    return run
+
+
+def test_the_variant_section_is_the_same_from_its_stored_summary(tmp_path, cache):
+    from prover import variant_summary as V
+    from prover.pipeline import Run
+    from prover.report_alpha import section, variant_figures, variant_tables
+    run = variant_run(tmp_path)
+    direct = section(run, tmp_path)
+    assert any(">= 5.659893 at 0.309017" in line for line in direct)
+    assert any("<= 160.500000 deg" in line for line in direct)
+    assert V.load(tmp_path, "paper-long-edge") is None          # nothing stored yet
+    V.write(run, tmp_path, "paper-long-edge")
+    alone = Run()                                                # a standard-only run
+    assert section(alone, tmp_path) == direct
+    figs = lambda r: [(n, j[0], j[1], j[2], t) for n, j, t in
+                      variant_figures(variant_tables(r, tmp_path), tmp_path)]
+    assert figs(alone) == figs(run) and len(figs(run)) == 1
+
+
+def test_a_summary_of_other_certificates_is_refused(tmp_path):
+    from prover import variant_summary as V
+    run = variant_run(tmp_path)
+    V.write(run, tmp_path, "paper-long-edge")
+    (tmp_path / "paper-long-edge" / "corner-drop-alpha-0.309017.json").write_text('{"a": 2}\n')
+    with pytest.raises(V.SummaryError, match="corner-drop-alpha-0.309017.json"):
+        V.load(tmp_path, "paper-long-edge")
+    (tmp_path / "paper-long-edge" / "summary.json").write_text("{")
+    with pytest.raises(V.SummaryError, match="unreadable"):
+        V.load(tmp_path, "paper-long-edge")
