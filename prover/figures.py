@@ -3,11 +3,11 @@ figure's inputs changed.
 
 Each figure is described by a *spec*, plain numbers and strings (the exact coordinates,
 labels and titles it draws), built cheaply from the run by :mod:`prover.report`.
-:func:`digest` hashes the spec together with this module's source and the matplotlib
-and numpy versions; the PNG carries that digest in a ``tEXt`` chunk (:data:`KEY`), so a
-figure whose file already carries the digest of its spec is exactly what rendering would
-draw again and is left as it is (:func:`stale`); any change of its data, of the drawing
-code or of the libraries re-renders it.  :func:`render_all` renders the stale ones, in
+:func:`digest` hashes the spec together with this module's source and the versions of
+matplotlib, numpy and Pillow (its PNG writer); the PNG carries that digest in a ``tEXt``
+chunk (:data:`KEY`), so a figure whose file already carries the digest of its spec is
+what rendering would draw again and is left as it is (:func:`stale`); any change of its
+data, of the drawing code or of the libraries re-renders it.  :func:`render_all` renders the stale ones, in
 worker processes when given an executor.
 """
 from __future__ import annotations
@@ -26,13 +26,14 @@ SIGN = {-1: "-", 0: "0", 1: "+"}
 @lru_cache(maxsize=1)
 def _code_and_versions() -> bytes:
     import importlib.metadata as md
-    versions = "|".join(f"{p} {md.version(p)}" for p in ("matplotlib", "numpy"))
+    versions = "|".join(f"{p} {md.version(p)}" for p in ("matplotlib", "numpy", "pillow"))
     return Path(__file__).read_bytes() + b"\0" + versions.encode()
 
 
 def digest(kind: str, spec) -> str:
     """SHA-256 of what decides the image: the figure kind, its spec (``repr``: exact for
-    floats, ints, strings and tuples), this module's source and the library versions."""
+    floats, ints, strings and tuples), this module's source and the versions of
+    matplotlib, numpy and Pillow."""
     h = hashlib.sha256(FORMAT.encode() + b"\0" + kind.encode() + b"\0")
     h.update(repr(spec).encode() + b"\0")
     h.update(_code_and_versions())

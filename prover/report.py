@@ -41,18 +41,6 @@ def search_figure(path: Path, run):
     return path, "search", figures.search_spec(curves, float(PAPER_ALPHA))
 
 
-def draw_stencils(path: Path):
-    figures.render_all([stencils_figure(path)])
-
-
-def draw_case(path: Path, key, alpha: Fraction, witness, title: str):
-    figures.render_all([case_figure(path, key, alpha, witness, title)])
-
-
-def draw_search(path: Path, run):
-    figures.render_all([search_figure(path, run)])
-
-
 def write_upper_section(w, run):
     """The largest-angle table and its argument (:mod:`prover.upper`)."""
     from .pipeline import PAPER_ALPHA, policy_name
@@ -174,7 +162,8 @@ def lemma_table() -> dict:
     """:func:`prover.lemma.describe` as text, cached by the lemma's source and sympy."""
     import importlib.metadata as md
     from . import lemma
-    return memo.memo("lemma-describe", memo.key_of(memo.source(lemma), md.version("sympy")),
+    versions = [md.version(p) for p in ("sympy", "mpmath")]
+    return memo.memo("lemma-describe", memo.key_of(memo.source(lemma), versions),
                      lambda: {name: {k: str(v) for k, v in co.items()}
                               for name, co in describe().items()})
 

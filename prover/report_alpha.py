@@ -22,12 +22,12 @@ def _exact_tangent(witness) -> Fraction:
 
 def _sympy_key(*data) -> str:
     """Cache key of a sympy result: :mod:`prover.paper_alpha`'s and the lattice's sources,
-    the sympy version and ``data``."""
+    the sympy and mpmath versions and ``data``."""
     import importlib.metadata as md
     from . import lattice
     here = Path(__file__).resolve().parent
     return memo.key_of((here / "paper_alpha.py").read_bytes(), memo.source(lattice),
-                       md.version("sympy"), *data)
+                       [md.version(p) for p in ("sympy", "mpmath")], *data)
 
 
 def facts() -> list[tuple]:
