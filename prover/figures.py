@@ -7,8 +7,10 @@ labels and titles it draws), built cheaply from the run by :mod:`prover.report`.
 matplotlib, numpy and Pillow (its PNG writer); the PNG carries that digest in a ``tEXt``
 chunk (:data:`KEY`), so a figure whose file already carries the digest of its spec is
 what rendering would draw again and is left as it is (:func:`stale`); any change of its
-data, of the drawing code or of the libraries re-renders it.  :func:`render_all` renders the stale ones, in
-worker processes when given an executor.
+data, of the drawing code or of the libraries re-renders it.  :func:`render_all` renders
+the stale ones, in worker processes when given an executor, after :func:`restore` has
+copied those drawn before from the same inputs from the cache directory
+(:func:`prover.api.cache_dir`, where :func:`render` keeps a copy of each).
 """
 from __future__ import annotations
 
@@ -181,13 +183,56 @@ def _draw_search(plt, np, spec):
 DRAW = {"stencils": _draw_stencils, "case": _draw_case, "search": _draw_search}
 
 
+def _cached(key: str) -> Path | None:
+    """Where a figure of digest ``key`` is kept in the cache directory (``None``: off)."""
+    from .api import cache_dir
+    d = cache_dir()
+    return None if d is None else d / f"figure-{key[:32]}.png"
+
+
+def _copy(data: bytes, path: Path) -> None:
+    """Write ``data`` to ``path`` atomically."""
+    import os
+    import tempfile
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=".figure-")
+    with os.fdopen(fd, "wb") as f:
+        f.write(data)
+    os.replace(tmp, path)
+
+
+def restore(jobs) -> list:
+    """Copy each job's figure from the cache directory when a PNG with exactly its digest
+    is kept there (a figure drawn before from the same inputs); the jobs left to draw."""
+    todo = []
+    for path, kind, spec in jobs:
+        key = digest(kind, spec)
+        kept = _cached(key)
+        if kept is not None and png_text(kept).get(KEY) == key:
+            try:
+                _copy(kept.read_bytes(), Path(path))
+                continue
+            except OSError:
+                pass
+        todo.append((path, kind, spec))
+    return todo
+
+
 def render(path: Path, kind: str, spec) -> str:
-    """Draw one figure into ``path`` (PNG, 110 dpi) with the digest of its inputs."""
+    """Draw one figure into ``path`` (PNG, 110 dpi) with the digest of its inputs, and
+    keep a copy in the cache directory."""
     import numpy as np
     plt = _plt()
     fig = DRAW[kind](plt, np, spec)
-    fig.savefig(path, dpi=110, metadata={"Software": None, KEY: digest(kind, spec)})
+    key = digest(kind, spec)
+    fig.savefig(path, dpi=110, metadata={"Software": None, KEY: key})
     plt.close(fig)
+    kept = _cached(key)
+    if kept is not None:
+        try:
+            _copy(Path(path).read_bytes(), kept)
+        except OSError:
+            pass                     # a cache that cannot be written is skipped
     return str(path)
 
 
@@ -201,9 +246,9 @@ def stale(jobs) -> list:
 
 
 def render_all(jobs, executor=None) -> list:
-    """Render the stale figures of ``jobs`` (in ``executor`` when given: the futures are
-    returned, to be waited for; else here, and ``[]``)."""
-    todo = stale(jobs)
+    """Render the stale figures of ``jobs`` not kept in the cache (in ``executor`` when
+    given: the futures are returned, to be waited for; else here, and ``[]``)."""
+    todo = restore(stale(jobs))
     if executor is None:
         for job in todo:
             render(*job)

@@ -205,7 +205,7 @@ def write_report(run, outdir: Path, jobs: int = 2):
     configurations = getattr(run, "configurations", {})
     checkers = {m: memo.lookup("checker-enumeration", _checker_key(m)) for m in BALANCE_MODES}
     missing = [m for m, c in checkers.items() if c is None]
-    stale = figures.stale(pictures)
+    stale = figures.restore(figures.stale(pictures))
     if jobs > 1 and (missing or stale):
         with ProcessPoolExecutor(max_workers=jobs) as ex:
             enumerated = {m: ex.submit(checker_enumeration, m) for m in missing}

@@ -31,7 +31,7 @@ def job(tmp_path, alpha=ALPHA, witness=WITNESS, title="a case"):
     return case_figure(tmp_path / "case.png", KEY, alpha, witness, title)
 
 
-def test_a_figure_is_rendered_once_for_the_same_inputs(tmp_path):
+def test_a_figure_is_rendered_once_for_the_same_inputs(tmp_path, cache):
     first = job(tmp_path)
     assert figures.stale([first]) == [first]                 # no file yet
     figures.render_all([first])
@@ -46,7 +46,7 @@ def test_a_figure_is_rendered_once_for_the_same_inputs(tmp_path):
     {"witness": Witness((0, 1, 1), 1, 1, 1, (Fraction(1, 3), Fraction(2, 3)))},
     {"title": "another case"},
 ])
-def test_a_figure_is_rendered_again_when_its_data_changes(tmp_path, change):
+def test_a_figure_is_rendered_again_when_its_data_changes(tmp_path, cache, change):
     figures.render_all([job(tmp_path)])
     before = (tmp_path / "case.png").read_bytes()
     changed = job(tmp_path, **change)
@@ -57,14 +57,15 @@ def test_a_figure_is_rendered_again_when_its_data_changes(tmp_path, change):
     assert not figures.is_current(*job(tmp_path))
 
 
-def test_a_figure_is_rendered_again_when_the_drawing_code_changes(tmp_path, monkeypatch):
+def test_a_figure_is_rendered_again_when_the_drawing_code_changes(tmp_path, cache, monkeypatch):
     first = job(tmp_path)
     figures.render_all([first])
     monkeypatch.setattr(figures, "_code_and_versions", lambda: b"other drawing code")
     assert figures.stale([first]) == [first]
 
 
-def test_a_figure_without_its_digest_or_damaged_is_rendered_again(tmp_path):
+def test_a_figure_without_its_digest_or_damaged_is_rendered_again(tmp_path, monkeypatch):
+    monkeypatch.setenv("GRADEDMESH_CACHE_DIR", "")          # no copy to restore from
     first = job(tmp_path)
     figures.render_all([first])
     data = (tmp_path / "case.png").read_bytes()
@@ -77,6 +78,23 @@ def test_a_figure_without_its_digest_or_damaged_is_rendered_again(tmp_path):
     assert figures.png_text(tmp_path / "case.png") == {}
     figures.render_all([first])
     assert figures.stale([first]) == []
+
+
+def test_a_figure_drawn_before_is_copied_from_the_cache_only_with_its_digest(
+        tmp_path, cache, monkeypatch):
+    first = job(tmp_path)
+    figures.render_all([first])
+    drawn = (tmp_path / "case.png").read_bytes()
+    elsewhere = (tmp_path / "fresh").mkdir() or job(tmp_path / "fresh")
+    monkeypatch.setattr(figures, "render", lambda *a: pytest.fail("drawn again"))
+    figures.render_all([elsewhere])                              # a fresh output folder
+    assert (tmp_path / "fresh" / "case.png").read_bytes() == drawn
+    other = job(tmp_path / "fresh", title="another case")       # never drawn: not kept
+    assert figures.restore([other]) == [other]
+    kept = next(cache.glob("figure-*.png"))
+    kept.write_bytes(drawn[:-20] + bytes(20))                    # a damaged copy
+    (tmp_path / "fresh" / "case.png").unlink()
+    assert figures.restore([elsewhere]) == [elsewhere]
 
 
 def test_memo_recomputes_when_the_key_or_the_record_changes(cache):
