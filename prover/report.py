@@ -86,6 +86,10 @@ def write_upper_section(w, run):
       "sound for the model, not tight for this mesher.\n")
 
 
+CHECKER = Path(__file__).resolve().parent.parent / "certificates" / "check.py"
+HERE = Path(__file__).resolve()      # this module's source is an input of its cached results
+
+
 def load_checker():
     """``certificates/check.py`` as a module (the report quotes its own enumeration)."""
     import importlib.util
@@ -104,17 +108,15 @@ def set_digest(configurations) -> str:
     return memo.key_of("configurations", sorted(configurations))
 
 
-CHECKER = Path(__file__).resolve().parent.parent / "certificates" / "check.py"
-
-
 def _checker_key(mode: str) -> str:
-    return memo.key_of(CHECKER.read_bytes(), mode)
+    return memo.key_of(CHECKER.read_bytes(), HERE.read_bytes(), mode)
 
 
 def checker_enumeration(mode: str) -> dict:
     """The checker's own enumeration of a balance mode (:func:`own_enumeration` of
     ``certificates/check.py``) summarised: neighbourhoods, configurations and the
-    :func:`set_digest` of its configurations; cached by the checker's source and the mode."""
+    :func:`set_digest` of its configurations; cached by the checker's source, this
+    module's and the mode."""
     def compute():
         own = load_checker().own_enumeration(mode)
         return {"neighbourhoods": own.neighbourhoods, "configurations": len(own.configurations),
@@ -124,11 +126,12 @@ def checker_enumeration(mode: str) -> dict:
 
 def eight_symmetries(configs) -> int:
     """How many classes the configurations form under all 8 symmetries of the square;
-    cached by the configurations and the source of their transformation."""
+    cached by the configurations and the sources of their transformation and of this count."""
     from . import enumeration, lattice
     from .lattice import SYMMETRIES
     data = sorted((c.triangle, c.edges, c.long) for c in configs)
-    return memo.memo("eight-symmetries", memo.key_of(memo.source(enumeration, lattice), data),
+    key = memo.key_of(memo.source(enumeration, lattice), HERE.read_bytes(), data)
+    return memo.memo("eight-symmetries", key,
                      lambda: len({min(c.transformed(s) for s in SYMMETRIES) for c in configs}))
 
 
@@ -159,11 +162,13 @@ def compare_enumerations(mode: str, configs=None, checker: dict | None = None) -
 
 
 def lemma_table() -> dict:
-    """:func:`prover.lemma.describe` as text, cached by the lemma's source and sympy."""
+    """:func:`prover.lemma.describe` as text, cached by the lemma's source (and this
+    module's), sympy's and mpmath's versions."""
     import importlib.metadata as md
     from . import lemma
     versions = [md.version(p) for p in ("sympy", "mpmath")]
-    return memo.memo("lemma-describe", memo.key_of(memo.source(lemma), versions),
+    key = memo.key_of(memo.source(lemma), HERE.read_bytes(), versions)
+    return memo.memo("lemma-describe", key,
                      lambda: {name: {k: str(v) for k, v in co.items()}
                               for name, co in describe().items()})
 
@@ -198,7 +203,8 @@ def write_report(run, outdir: Path, jobs: int = 2):
     figs.mkdir(exist_ok=True)
     limiting = limiting_figures(run, figs)
     variant = variant_tables(run, outdir)
-    pictures = ([stencils_figure(figs / "stencils.png"), search_figure(figs / "alpha-search.png", run)]
+    pictures = ([stencils_figure(figs / "stencils.png"),
+                 search_figure(figs / "alpha-search.png", run)]
                 + [job for _, job, _ in limiting]
                 + [job for _, job, _ in variant_figures(variant, figs)])
     section = partial(section, variant=variant)
@@ -210,8 +216,11 @@ def write_report(run, outdir: Path, jobs: int = 2):
         with ProcessPoolExecutor(max_workers=jobs) as ex:
             enumerated = {m: ex.submit(checker_enumeration, m) for m in missing}
             rendered = figures.render_all(stale, ex)
-            text = _report_text(run, outdir, lambda m: compare_enumerations(
-                m, configurations.get(m), checkers[m] or enumerated[m].result()), limiting, section)
+
+            def compared(m):
+                checker = checkers[m] or enumerated[m].result()
+                return compare_enumerations(m, configurations.get(m), checker)
+            text = _report_text(run, outdir, compared, limiting, section)
             for f in rendered:
                 f.result()
     else:

@@ -21,12 +21,13 @@ def _exact_tangent(witness) -> Fraction:
 
 
 def _sympy_key(*data) -> str:
-    """Cache key of a sympy result: :mod:`prover.paper_alpha`'s and the lattice's sources,
-    the sympy and mpmath versions and ``data``."""
+    """Cache key of a sympy result: the sources of :mod:`prover.paper_alpha`, of the
+    lattice and of this module, the sympy and mpmath versions and ``data``."""
     import importlib.metadata as md
     from . import lattice
     here = Path(__file__).resolve().parent
     return memo.key_of((here / "paper_alpha.py").read_bytes(), memo.source(lattice),
+                       Path(__file__).read_bytes(),
                        [md.version(p) for p in ("sympy", "mpmath")], *data)
 
 
