@@ -6,8 +6,9 @@ from __future__ import annotations
 import json
 from fractions import Fraction
 from pathlib import Path
+from types import SimpleNamespace
 
-from . import paper_alpha as P
+from . import memo
 from .certificate import case_id
 from .warping import PAPER_LONG_EDGE, READINGS
 
@@ -19,21 +20,95 @@ def _exact_tangent(witness) -> Fraction:
     return Fraction(witness.cross, witness.dot)
 
 
+def _sympy_key(*data) -> str:
+    """Cache key of a sympy result: the sources of :mod:`prover.paper_alpha`, of the
+    lattice and of this module, the sympy and mpmath versions and ``data``."""
+    import importlib.metadata as md
+    from . import lattice
+    here = Path(__file__).resolve().parent
+    return memo.key_of((here / "paper_alpha.py").read_bytes(), memo.source(lattice),
+                       Path(__file__).read_bytes(),
+                       [md.version(p) for p in ("sympy", "mpmath")], *data)
+
+
+def facts() -> list[tuple]:
+    """``(claim, evidence, holds)`` of :func:`prover.paper_alpha.facts` (cached by the
+    exact inputs: the facts have none but the code and sympy)."""
+    def compute():
+        from . import paper_alpha as P
+        return [[f.claim, f.evidence, bool(f.holds)] for f in P.facts()]
+    return [tuple(f) for f in memo.memo("paper-alpha-facts", _sympy_key("facts"), compute)]
+
+
+def _tangent_check(key, corner, vertex, formula: str, alpha: Fraction):
+    """``(tangent as text, identically the formula?, the formula's exact value at alpha)``
+    of :mod:`prover.paper_alpha` (``formula``: the name of one of its formulas), cached by
+    the case, the endpoint combination, the vertex, the formula and alpha."""
+    def compute():
+        from . import paper_alpha as P
+        f = getattr(P, formula)
+        v = P.value_at(f, alpha)
+        return [str(P.case_tangent(key, corner, vertex)), bool(P.matches(key, corner, vertex, f)),
+                f"{v.numerator}/{v.denominator}"]
+    tan, same, value = memo.memo("paper-alpha-case", _sympy_key(
+        "case", key, tuple(corner), vertex, formula, alpha), compute)
+    return tan, same, Fraction(value)
+
+
 def _limiting_rows(keys, res, formula, name):
     """One table row per limiting case: symbolic tangent, identity, exact value."""
     rows = []
     for k in res.limiting:
         w = res.witnesses[k]
-        tan = P.case_tangent(keys[k], w.corner, w.vertex)
-        same = P.matches(keys[k], w.corner, w.vertex, formula)
-        exact = _exact_tangent(w) == P.value_at(formula, res.alpha)
+        tan, same, value = _tangent_check(keys[k], w.corner, w.vertex, formula, res.alpha)
+        exact = _exact_tangent(w) == value
         rows.append(f"| {name} | `{case_id(keys[k])}` | `{keys[k]}` | `{tan}` | "
                     f"{'yes' if same else 'NO'} | {'yes' if exact else 'NO'} |")
     return rows
 
 
-def section(run, outdir: Path, draw_case=None) -> list[str]:
-    """Markdown lines of the section (figures drawn into ``outdir/figures``)."""
+def variant_tables(run, outdir: Path) -> SimpleNamespace:
+    """The ``variant_*`` tables the section reads: from :func:`prover.variant_summary.view`
+    of the run's own summary when it proved a variant, else of the summary stored beside
+    the variant's certificates in ``outdir`` (none: empty tables)."""
+    from . import variant_summary as V
+    from .warping import STANDARD, WARPS
+    out = SimpleNamespace(variant_keys={}, variant_searches={}, variant_results={},
+                          variant_uppers={})
+    for warp in WARPS:
+        if warp == STANDARD:
+            continue
+        proved = any(k[0] == warp for k in run.variant_searches)
+        data = V.summarise(run, outdir, warp) if proved else V.load(outdir, warp)
+        if data is not None:
+            for name, table in vars(V.view(data)).items():
+                getattr(out, name).update(table)
+    return out
+
+
+def variant_figures(run, figs: Path):
+    """``(name, figure job, markdown line)`` of the variant's limiting case at the paper's
+    alpha (corner, drop), drawn by :mod:`prover.report`; ``run``: its
+    :func:`variant_tables`."""
+    from .pipeline import PAPER_ALPHA, policy_name
+    from .report import case_figure
+    out = []
+    for (warp, mode, keep, alpha), res in sorted(run.variant_results.items()):
+        if alpha == PAPER_ALPHA and not keep and res.certified and mode == "corner":
+            keys = run.variant_keys[(warp, mode, keep)]
+            k = res.limiting[0]
+            name = f"limiting-{warp}-{mode}-{policy_name(keep)}-{float(alpha):.6f}.png"
+            job = case_figure(figs / name, keys[k], alpha, res.witnesses[k],
+                              f"{warp} {mode}/{policy_name(keep)} alpha={float(alpha):.6f} "
+                              f"case {case_id(keys[k])}")
+            out.append((name, job, f"![limiting case of {warp}](figures/{name})\n"))
+    return out
+
+
+def section(run, outdir: Path, variant=None) -> list[str]:
+    """Markdown lines of the section (the readings table from ``outdir``; its figure is
+    listed by :func:`variant_figures`); ``variant``: the :func:`variant_tables`."""
+    variant = variant_tables(run, outdir) if variant is None else variant
     from .pipeline import PAPER_ALPHA, certificate_name, policy_name
     L = ["## Why the paper's alpha is 0.309017\n"]
     w = L.append
@@ -43,8 +118,8 @@ def section(run, outdir: Path, draw_case=None) -> list[str]:
       "(sympy) and against the prover's own cases.\n")
     w("| claim | sympy | holds |")
     w("|---|---|---|")
-    for f in P.facts():
-        w(f"| {f.claim} | `{f.evidence}` | {'yes' if f.holds else 'NO'} |")
+    for claim, evidence, holds in facts():
+        w(f"| {claim} | `{evidence}` | {'yes' if holds else 'NO'} |")
     w("")
     w("**The prover's limiting cases.** For each limiting case at alpha = 0.309017 (drop), "
       "the tangent of its witness angle as a function of alpha (its segment ends are "
@@ -55,11 +130,11 @@ def section(run, outdir: Path, draw_case=None) -> list[str]:
     w("|---|---|---|---|---|---|")
     for (mode, keep, alpha), res in sorted(run.results.items()):
         if alpha == PAPER_ALPHA and not keep and res.certified:
-            L.extend(_limiting_rows(run.keys[(mode, keep)], res, P.INCREASING,
+            L.extend(_limiting_rows(run.keys[(mode, keep)], res, "INCREASING",
                                     f"standard {mode}: a/(2a^2+3a+2)"))
-    for (warp, mode, keep, alpha), res in sorted(run.variant_results.items()):
+    for (warp, mode, keep, alpha), res in sorted(variant.variant_results.items()):
         if alpha == PAPER_ALPHA and not keep and res.certified:
-            L.extend(_limiting_rows(run.variant_keys[(warp, mode, keep)], res, P.DECREASING,
+            L.extend(_limiting_rows(variant.variant_keys[(warp, mode, keep)], res, "DECREASING",
                                     f"{warp} {mode}: (1-2a-2a^2)/(1+3a)"))
     w("")
     w("**The reading that produces the decreasing case.** The paper's Fig. 4(a) discusses "
@@ -83,9 +158,9 @@ def section(run, outdir: Path, draw_case=None) -> list[str]:
       "0.309017 both round to 5.659893 deg; the standard minimum is the larger).\n")
     w("| balance | all-zero | best alpha (bisection) | limiting cases of the final bracket | certified bound at the certificate's alpha | certificate |")
     w("|---|---|---|---|---|---|")
-    for (warp, mode, keep), (best, (slo, shi), _) in sorted(run.variant_searches.items()):
-        keys = run.variant_keys[(warp, mode, keep)]
-        certs = [(a, r) for (wp, m, k, a), r in sorted(run.variant_results.items())
+    for (warp, mode, keep), (best, (slo, shi), _) in sorted(variant.variant_searches.items()):
+        keys = variant.variant_keys[(warp, mode, keep)]
+        certs = [(a, r) for (wp, m, k, a), r in sorted(variant.variant_results.items())
                  if (wp, m, k) == (warp, mode, keep)]
         for alpha, res in certs or [(best, None)]:
             bound = (f">= {float(res.theta):.6f} at {float(alpha):.6f}" if res and res.certified
@@ -96,7 +171,7 @@ def section(run, outdir: Path, draw_case=None) -> list[str]:
               f"({slo.slope:+.2f} deg/unit, {slo.bound:.6f}) / `{case_id(keys[shi.case])}` "
               f"({shi.slope:+.2f}, {shi.bound:.6f}) | {bound} | {name} |")
     w("")
-    uppers = sorted(run.variant_uppers.items())
+    uppers = sorted(variant.variant_uppers.items())
     w("`certificates/check.py` re-checks these certificates like the standard ones, with the "
       "variant's segments (claim 9 of its docstring: warp vector 2h along a long edge h, no "
       "two vertices warping along the edge between them, alpha < 1/3), and their "
@@ -106,16 +181,8 @@ def section(run, outdir: Path, draw_case=None) -> list[str]:
       + (" Their certified largest angles: "
          + "; ".join(f"{m}/{policy_name(k)} at {float(a):.6f}: <= {float(u.degrees):.6f} deg"
                      for (_, m, k, a), u in uppers) + "." if uppers else "") + "\n")
-    if draw_case is not None:
-        for (warp, mode, keep, alpha), res in sorted(run.variant_results.items()):
-            if alpha == PAPER_ALPHA and not keep and res.certified and mode == "corner":
-                keys = run.variant_keys[(warp, mode, keep)]
-                k = res.limiting[0]
-                name = f"limiting-{warp}-{mode}-{policy_name(keep)}-{float(alpha):.6f}.png"
-                draw_case(outdir / "figures" / name, keys[k], alpha, res.witnesses[k],
-                          f"{warp} {mode}/{policy_name(keep)} alpha={float(alpha):.6f} "
-                          f"case {case_id(keys[k])}")
-                w(f"![limiting case of {warp}](figures/{name})\n")
+    for name, _, line in variant_figures(variant, outdir / "figures"):
+        w(line)
     path = outdir / READINGS_FILE
     if path.exists():
         data = json.loads(path.read_text())
