@@ -4,7 +4,8 @@ Pipeline: :mod:`neighbourhood` (balanced neighbourhoods of a leaf) -> :mod:`fill
 (templates) -> :mod:`enumeration` (configurations) -> :mod:`stencils` and :mod:`cases`
 (segment cases) -> :mod:`lemma` (endpoint lemma, sympy) -> :mod:`certify` (exact witnesses
 and angle tests, mpmath interval arctangent for the degrees) -> :mod:`search` (alpha bisection)
--> :mod:`certificate` (JSON) -> :mod:`report`; :mod:`upper` certifies the largest angle.
+-> :mod:`certificate` (JSON) -> :mod:`report`; :mod:`upper` certifies the largest angle,
+:mod:`single_diagonal` the largest angle under the mesher's one diagonal rule.
 :mod:`warping` names the warping rules modelled (the standard one, the mesher's, and the
 ``paper-long-edge`` reading of the paper); :mod:`paper_alpha` verifies symbolically why the
 paper's alpha is 0.309017.
@@ -16,6 +17,7 @@ from .covers import Coverage, CoversInputError, parse as parse_configuration
 from .enumeration import Configuration, enumerate_configurations
 from .neighbourhood import BALANCE_MODES, neighbourhoods
 from .search import AlphaSearch
+from .single_diagonal import SingleDiagonalResult, certify_single_diagonal
 from .stencils import quad_split, stencil
 from .upper import UpperBoundError, UpperResult, certify_upper
 from .warping import PAPER_LONG_EDGE, READINGS, STANDARD, WARPS
@@ -26,4 +28,5 @@ __all__ = [
     "Result", "STANDARD", "WARPS", "bound_for", "certify", "enumerate_configurations",
     "neighbourhoods", "parse_alpha", "parse_configuration", "quad_split", "stencil",
     "UpperBoundError", "UpperResult", "certify_upper",
+    "SingleDiagonalResult", "certify_single_diagonal",
 ]

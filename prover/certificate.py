@@ -138,9 +138,11 @@ WARP_STATEMENTS = {
 
 
 def build(result, configs, cases: CaseSet, stats: dict, upper=None,
-          warp: str = STANDARD) -> dict:
+          warp: str = STANDARD, single_diagonal=None) -> dict:
     """The certificate object for a certified :class:`prover.certify.Result`; with an
-    :class:`prover.upper.UpperResult` also the largest-angle bound (key ``upper``); a model
+    :class:`prover.upper.UpperResult` also the largest-angle bound (key ``upper``); with a
+    :class:`prover.single_diagonal.SingleDiagonalResult` the bounds under the mesher's
+    single diagonal rule (key ``upper_single_diagonal``, after ``upper``); a model
     variant of the warping rule is recorded as ``model.warp`` (absent: standard)."""
     if warp not in WARPS:
         raise ValueError(f"the {warp!r} reading is explored, not certified")
@@ -185,6 +187,13 @@ def build(result, configs, cases: CaseSet, stats: dict, upper=None,
         at = [k for k, _ in rows].index("bound") + 1
         obj = dict(rows[:at] + [("upper", to_json(upper, [case_id(k) for k in cases.keys]))]
                    + rows[at:])
+    if single_diagonal is not None:
+        from . import single_diagonal as sd
+        rows = list(obj.items())
+        at = [k for k, _ in rows].index("upper" if upper is not None else "bound") + 1
+        obj = dict(rows[:at] + [("upper_single_diagonal", sd.to_json(
+            single_diagonal, [r["id"] for r in obj["configurations"]],
+            [case_id(k) for k in cases.keys]))] + rows[at:])
     if warp != STANDARD:
         obj["model"]["warp"] = warp
     obj["sha256"] = sha256_hex(obj)

@@ -99,13 +99,17 @@ def _triangle_image(triangle, sym):
     return (tri[0], tri[2], tri[1]) if det(sym) < 0 else tuple(tri)
 
 
-def _configurations_of(patch: tuple[Square, ...], mode: str, warp: str = STANDARD):
+def _configurations_of(patch: tuple[Square, ...], mode: str, warp: str = STANDARD,
+                       diagonal: str | None = None):
     """Every configuration of the triangles of ``L`` in neighbourhood ``patch``: per
-    vertex the edge stars, then (under a long-edge reading of ``warp``) the long edges."""
+    vertex the edge stars, then (under a long-edge reading of ``warp``) the long edges.
+    ``diagonal`` (``fill.D0`` or ``fill.D1``): every unsplit leaf has that diagonal
+    (default: either, independently)."""
     scope = check_warp(warp).long
     leaf = Square(*LEAF)
     known = patch + (leaf,)
-    q_states = {q: fill.states(q, known) for q in patch}
+    allowed = fill.STATES if diagonal is None else (fill.SPLIT, diagonal)
+    q_states = {q: tuple(s for s in fill.states(q, known) if s in allowed) for q in patch}
     edges = {}          # (q, state, v) -> edges_at, shared by every triangle of L
 
     def edges_at(q, st, v):
@@ -123,7 +127,7 @@ def _configurations_of(patch: tuple[Square, ...], mode: str, warp: str = STANDAR
         targets = tri if scope == "own" else None
         return out + tuple(fill.long_edges_at(q, st, v, targets, known) for v in tri)
 
-    for lstate in fill.states(leaf, known):
+    for lstate in (s for s in fill.states(leaf, known) if s in allowed):
         for tri in fill.triangles(leaf, lstate, known):
             base = contribution(leaf, lstate, tri)
             options = []
@@ -143,15 +147,19 @@ def _configurations_of(patch: tuple[Square, ...], mode: str, warp: str = STANDAR
                 yield Configuration(tri, stars[:3], stars[3:])
 
 
-def enumerate_configurations(mode: str, warp: str = STANDARD) -> tuple[list[Configuration], dict]:
+def enumerate_configurations(mode: str, warp: str = STANDARD,
+                             diagonal: str | None = None) -> tuple[list[Configuration], dict]:
     """All canonical configurations under ``mode`` (and warping rule ``warp``), sorted,
-    with counts per class."""
+    with counts per class; with ``diagonal`` only those where every unsplit leaf has that
+    diagonal (:mod:`prover.single_diagonal`)."""
     check_warp(warp)
+    if diagonal not in (None, fill.D0, fill.D1):
+        raise ValueError(f"diagonal must be None, {fill.D0!r} or {fill.D1!r}, got {diagonal!r}")
     seen = set()
     patches = 0
     for patch in neighbourhoods(mode):
         patches += 1
-        seen.update(_configurations_of(patch, mode, warp))
+        seen.update(_configurations_of(patch, mode, warp, diagonal))
     configs = sorted({c.canonical() for c in seen})
     stats = {"neighbourhoods": patches, "configurations": len(configs),
              "by_kind": dict(sorted(Counter(c.kind for c in configs).items()))}

@@ -15,6 +15,7 @@ from .enumeration import enumerate_configurations
 from .neighbourhood import BALANCE_MODES
 from .progress import Progress
 from .search import AlphaSearch
+from .single_diagonal import certify_single_diagonal
 from .upper import certify_upper
 from .warping import STANDARD, WARPS, check_alpha
 
@@ -70,6 +71,7 @@ class Run:
     variant_searches: dict = field(default_factory=dict)
     variant_results: dict = field(default_factory=dict)
     variant_uppers: dict = field(default_factory=dict)
+    single_diagonals: dict = field(default_factory=dict)  # (mode, keep, alpha) -> result
 
 
 def prove_variant(run: Run, warp: str, mode: str, outdir: Path, quiet: bool) -> None:
@@ -132,7 +134,10 @@ def prove_mode(mode: str, outdir: Path, quiet: bool, warps=WARPS) -> Run:
             run.results[(mode, keep, alpha)] = res
             if res.certified:
                 up = run.uppers[(mode, keep, alpha)] = certify_upper(sets[keep], alpha)
-                obj = certificate.build(res, configs, sets[keep], stats, upper=up)
+                sd = run.single_diagonals[(mode, keep, alpha)] = certify_single_diagonal(
+                    configs, sets[keep], res, mode)
+                obj = certificate.build(res, configs, sets[keep], stats, upper=up,
+                                        single_diagonal=sd)
                 path = outdir / certificate_name(mode, keep, alpha)
                 path.write_text(certificate.dumps(obj))
                 run.files.append(path)
@@ -213,7 +218,8 @@ def prove(outdir: Path, quiet: bool = False, out=sys.stdout, jobs: int = 2,
     run = Run()
     for part in parts:
         for name in ("stats", "keys", "searches", "results", "uppers", "variant_stats",
-                     "variant_keys", "variant_searches", "variant_results", "variant_uppers"):
+                     "variant_keys", "variant_searches", "variant_results", "variant_uppers",
+                     "single_diagonals"):
             getattr(run, name).update(getattr(part, name))
         run.files += part.files
         for k, v in part.phases.items():
