@@ -89,10 +89,26 @@ What is checked, and why it suffices
    checked).  Claim 1 is re-derived with those segments, claim 8 with the long edges
    derived by the checker's own enumeration (H below).
 
+10. *Single diagonal* (key ``upper_single_diagonal``, when present;
+   :func:`check_single_diagonal`).  The standard claims let every unsplit leaf take
+   either diagonal, so they hold for any diagonal rule; the mesher has one rule (every
+   unsplit leaf's diagonal lower-left to upper-right), and under it the largest angle is
+   smaller.  The key lists the configurations realisable when every unsplit leaf has the
+   same diagonal; the checker runs its own enumeration (claim 8) with diagonal 0 only and
+   with diagonal 1 only (:func:`single_diagonal_configurations`: the quarter turns that
+   bring ``L`` to its child position map one diagonal onto the other) and fails the
+   certificate, naming the configuration and a neighbourhood, if one of those is not
+   listed.  Over the cases of the listed configurations (claim 1 gives them) the stated
+   largest angle is re-checked by claim 7's own code, :func:`check_upper`, and the stated
+   smallest angle and its limiting cases by the exact cotangents of claim 5.
+
 What stays assumed is the model: that the mesher's background is the template fill of a
 quadtree balanced in the stated mode, that its output triangles are the stencil's (the
 rule of :func:`stencil`, which the test suite compares with the mesher's table), and
-that it puts every output vertex on the stated segment.
+that it puts every output vertex on the stated segment.  For claim 10 also that every
+unsplit leaf of the mesher's quadtree has the same diagonal (``mesher/fill.py``: always
+lower-left to upper-right; the test suite meshes its limiting cases): that rule is the
+model of this claim, and claims 1-9 do not depend on it.
 
 Completeness: why the checker's enumeration misses nothing
 ------------------------------------------------------------
@@ -137,7 +153,8 @@ E. *Fills.*  For a leaf ``Q`` of ``N(L)`` or ``L``, the status of a side is read
    ``v`` contains ``v``, so it touches ``L``; the four sides of ``L`` are known.  A side
    of unknown status never has a vertex of ``T`` in its interior (``L`` would be across
    it), so it changes only whether ``Q`` has a centre.  Both diagonals are allowed for
-   every unsplit leaf, so any diagonal rule of the mesher is covered (:func:`fills`).
+   every unsplit leaf, so any diagonal rule of the mesher is covered (:func:`fills`;
+   claim 10 runs the same enumeration with one diagonal for all).
    The stars are the unions, over the leaves at each vertex, of the edges of their fills
    (:func:`fill_segments`, the template rule), over every combination of their fills.
 F. *Nothing outside the window changes a star*: a leaf not touching ``L`` contains no
@@ -163,6 +180,7 @@ error or an unreadable or malformed file.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import hashlib
 import itertools
 import json
@@ -1341,15 +1359,16 @@ def star(q, split: tuple, diagonal, v) -> frozenset:
 
 
 @lru_cache(maxsize=None)
-def fills(known: tuple) -> tuple:
+def fills(known: tuple, diagonals: tuple = (0, 1)) -> tuple:
     """Every fill ``(split flags, diagonal or None)`` of a leaf whose sides have the
     ``known`` statuses (True split, False not, None unknown): a side of unknown status
-    may be split or not, and an unsplit leaf has either diagonal."""
+    may be split or not, and an unsplit leaf has any diagonal of ``diagonals`` (both by
+    default; one for the single-diagonal enumeration of claim 10)."""
     out = []
     for free in itertools.product((False, True), repeat=known.count(None)):
         it = iter(free)
         split = tuple(k if k is not None else next(it) for k in known)
-        out += [(split, d) for d in ((None,) if any(split) else (0, 1))]
+        out += [(split, d) for d in ((None,) if any(split) else diagonals)]
     return tuple(out)
 
 
@@ -1436,13 +1455,15 @@ def _describe(fill) -> str:
     return "diagonal " + ("lower-left to upper-right" if d == 0 else "lower-right to upper-left")
 
 
-def _configurations_of(patch, found: dict, memo: set, raw: set, long: bool = False) -> None:
+def _configurations_of(patch, found: dict, memo: set, raw: set, long: bool = False,
+                       diagonals: tuple = (0, 1)) -> None:
     """Add every configuration of the neighbourhood ``patch`` to ``found`` (canonical
     configuration -> how one arises); with ``long``, each with its long edges per vertex
-    (:func:`long_star`) as a third entry."""
+    (:func:`long_star`) as a third entry; unsplit leaves take the ``diagonals`` given
+    (:func:`fills`)."""
     known = list(patch) + [LEAF]
     status = {q: tuple(_across(q, j, known) for j in range(4)) for q in known}
-    for lsplit, ldiag in fills(status[LEAF]):
+    for lsplit, ldiag in fills(status[LEAF], diagonals):
         for tri in leaf_triangles(LEAF, lsplit, ldiag):
             base = tuple(star(LEAF, lsplit, ldiag, v) for v in tri)
             if long:
@@ -1453,7 +1474,7 @@ def _configurations_of(patch, found: dict, memo: set, raw: set, long: bool = Fal
                            for v in tri):
                     continue
                 by_contribution: dict = {}
-                for f in fills(status[q]):
+                for f in fills(status[q], diagonals):
                     contribution = tuple(star(q, *f, v) for v in tri)
                     if long:
                         contribution += tuple(long_star(q, f[0], v, tri) for v in tri)
@@ -1500,14 +1521,14 @@ def own_enumeration(balance: str, long: bool = False) -> Enumeration:
     return _ENUMERATIONS[(balance, long)]
 
 
-def _enumerate(balance: str, long: bool = False) -> Enumeration:
+def _enumerate(balance: str, long: bool = False, diagonals: tuple = (0, 1)) -> Enumeration:
     start = time.perf_counter_ns()
     patches = window_neighbourhoods(balance)
     found: dict = {}
     memo: set = set()
     raw: set = set()
     for patch in patches:
-        _configurations_of(patch, found, memo, raw, long)
+        _configurations_of(patch, found, memo, raw, long, diagonals)
     found = dict(sorted(found.items()))
     return Enumeration((balance, long), len(patches), found, time.perf_counter_ns() - start)
 
@@ -1572,6 +1593,104 @@ def check_complete(listed: set, balance: str, long: bool = False) -> int:
     return len(listed - enum.configurations.keys())
 
 
+# ------------------------------------------- claim 10: the mesher's single diagonal rule
+
+#: The single-diagonal enumerations, per balance mode: every unsplit leaf has diagonal 0,
+#: or every one has diagonal 1 (computed once per process).
+_SINGLE_DIAGONAL: dict = {}
+
+
+def single_diagonal_configurations(balance: str) -> dict:
+    """Every configuration of every balanced quadtree under ``balance`` whose unsplit
+    leaves all have the same diagonal, canonical under the four rotations (-> how one
+    arises): the union of the checker's own enumeration (claim 8) run with diagonal 0
+    only and with diagonal 1 only (:func:`fills`).  The enumeration places ``L`` at one
+    child position (B); the quarter turns that move the other positions there map one
+    diagonal onto the other, the half turn keeps it, so both runs are needed and together
+    they hold every configuration of a quadtree filled with one diagonal throughout.  At
+    the border of the root (G) the mirror leaves take that same diagonal: the
+    reflected quadtree is balanced and every original leaf keeps its fill."""
+    if balance not in _SINGLE_DIAGONAL:
+        found: dict = {}
+        for d in (1, 0):                       # a configuration of both: the d0 witness
+            found.update(_enumerate(balance, False, (d,)).configurations)
+        _SINGLE_DIAGONAL[balance] = dict(sorted(found.items()))
+    return _SINGLE_DIAGONAL[balance]
+
+
+@dataclass(frozen=True)
+class SingleDiagonal:
+    """What claim 10 verified."""
+    upper: Upper
+    configurations: int        # listed under the key
+    cases: int                 # their cases
+    min_angle: tuple           # the smallest angle over those cases (stated enclosure)
+    derived: int | None        # configurations of the single-diagonal enumeration
+    extra: int | None          # listed ones it does not produce
+
+
+def check_single_diagonal(cert: Certificate, grid: Grid, found: list, cots: list,
+                          complete: bool = True) -> SingleDiagonal:
+    """Claim 10 (key ``upper_single_diagonal``): its ``configurations`` are
+    configurations of the certificate (by id, each once) and, unless ``complete`` is
+    False, include every configuration of :func:`single_diagonal_configurations`; their
+    cases (``found``, claim 1) number ``cases``; over those cases the largest angle is
+    re-checked by :func:`check_upper` itself (on the certificate restricted to them, with
+    this key's fields), and ``min_angle_degrees`` / ``min_limiting_cases`` are the
+    smallest angle (``cots``, claim 5) and the cases attaining it."""
+    where = "upper_single_diagonal"
+    if cert.warp != STANDARD:
+        raise ClaimFailed(f"{where}: stated for a model variant; it is defined for the "
+                          f"standard warping rule only")
+    obj = field(cert.raw, where, dict, "certificate")
+    ids = strings(field(obj, "configurations", list, where), f"{where}.configurations")
+    if len(set(ids)) != len(ids):
+        raise ClaimFailed(f"{where}: configurations lists a configuration twice")
+    position = {c.id: n for n, c in enumerate(cert.configurations)}
+    unknown = [i for i in ids if i not in position]
+    if unknown:
+        raise ClaimFailed(f"{where}: configuration {unknown[0]} is not in the certificate")
+    chosen = [position[i] for i in ids]
+    derived = extra = None
+    if complete:
+        listed = {lattice_configuration(cert.configurations[n]) for n in chosen}
+        enum = single_diagonal_configurations(cert.raw["model"]["balance"])
+        for config, witness in enum.items():
+            if config not in listed:
+                strs = config_strings(config)
+                raise ConfigurationMissing(
+                    f"{where}: configuration C{short_hash(strs)} "
+                    f"{json.dumps(strs, separators=(',', ':'))} arises under a single "
+                    f"diagonal but is not listed; it arises from: {witness_text(witness)}")
+        derived, extra = len(enum), len(listed - enum.keys())
+    used = sorted(set().union(*(found[n] for n in chosen)))
+    if field(obj, "cases", int, where) != len(used):
+        raise CountMismatch(f"{where}: its configurations produce {len(used)} cases, "
+                            f"states {obj['cases']}")
+    if not used:
+        raise ClaimFailed(f"{where}: no configurations listed")
+    restricted = dataclasses.replace(cert, raw={**cert.raw, "upper": obj},
+                                     cases=[cert.cases[n] for n in used])
+    try:
+        up = check_upper(restricted, grid)
+    except ClaimFailed as exc:
+        raise ClaimFailed(f"{where} (over its configurations' cases): {exc}") from None
+    mins = tuple(decimal(x, f"{where}.min_angle_degrees") for x in
+                 sized(field(obj, "min_angle_degrees", list, where), 2,
+                       f"{where}.min_angle_degrees"))
+    stated = strings(field(obj, "min_limiting_cases", list, where), f"{where}.min_limiting_cases")
+    top = max(cots[n] for n in used)
+    true = {cert.cases[n].id for n in used if cots[n] == top}
+    if len(set(stated)) != len(stated) or set(stated) != true:
+        raise ClaimFailed(f"{where}: min_limiting_cases are not exactly the cases attaining "
+                          f"the smallest angle over its configurations ({len(true)} of "
+                          f"them, e.g. {min(true)})")
+    if not encloses(mins, top):
+        raise ClaimFailed(f"{where}: min_angle_degrees does not enclose the smallest angle "
+                          f"over its configurations")
+    return SingleDiagonal(up, len(chosen), len(used), mins, derived, extra)
+
+
 @dataclass(frozen=True)
 class Summary:
     sha256: str
@@ -1584,6 +1703,7 @@ class Summary:
     derived: int | None = None     # configurations of the checker's own enumeration
     extra: int | None = None       # listed configurations it does not produce
     warp: str = STANDARD
+    single_diagonal: SingleDiagonal | None = None     # claim 10, when stated
 
 
 def check_certificate(obj, complete: bool = True) -> Summary:
@@ -1636,10 +1756,12 @@ def check_certificate(obj, complete: bool = True) -> Summary:
         raise ClaimFailed(f"threshold: tangent {fmt(cert.t)} is not shown to be >= "
                           f"tan({show(cert.theta)} deg)")
     up = check_upper(cert, grid) if "upper" in cert.raw else None
+    sd = (check_single_diagonal(cert, grid, found, cots, complete)
+          if "upper_single_diagonal" in cert.raw else None)
     sha = check_counts_and_hash(cert)
     derived = None if extra is None else len(own_enumeration(balance, long).configurations)
     return Summary(sha, len(cert.configurations), len(cert.cases), cert.theta, cert.min_angle,
-                   up, balance, derived, extra, cert.warp)
+                   up, balance, derived, extra, cert.warp, sd)
 
 
 def check_file(path: str, complete: bool = True) -> Summary:
@@ -1656,12 +1778,26 @@ def report(path: str, s: Summary) -> str:
                 + f") are listed, {s.extra} listed ones extra")
     if s.warp != STANDARD:
         tail += f"; model variant: warp rule {s.warp} (not the mesher's rule)"
+    if s.single_diagonal:
+        tail += single_diagonal_text(s.single_diagonal)
     return (f"VERIFIED {path} sha256 {s.sha256}: {s.configurations} configurations, "
             f"{s.cases} cases, min angle >= {show(s.degrees)} deg "
             f"(smallest angle in [{show(s.min_angle[0])}, {show(s.min_angle[1])}])"
             + (f", max angle <= {show(s.upper.degrees)} deg (largest angle in "
                f"[{show(s.upper.max_angle[0])}, {show(s.upper.max_angle[1])}])"
                if s.upper else ", no largest-angle bound stated") + tail)
+
+
+def single_diagonal_text(sd: SingleDiagonal) -> str:
+    """Claim 10 in the VERIFIED line."""
+    return (f"; single diagonal (the mesher's rule): max angle <= {show(sd.upper.degrees)} "
+            f"deg (largest angle in [{show(sd.upper.max_angle[0])}, "
+            f"{show(sd.upper.max_angle[1])}]), smallest angle in [{show(sd.min_angle[0])}, "
+            f"{show(sd.min_angle[1])}], over {sd.configurations} configurations, "
+            f"{sd.cases} cases"
+            + ("" if sd.derived is None else
+               f" (all {sd.derived} of the single-diagonal enumeration listed, "
+               f"{sd.extra} extra)"))
 
 
 def enumeration_line(e: Enumeration) -> str:
