@@ -80,6 +80,7 @@ def trimmed(cert: dict) -> dict:
     out["bound"]["min_angle_degrees"] = first["witness"]["angle_degrees"]
     out["enumeration"].update(configurations=len(keep), cases=len(used),
                               by_kind={"leg": len(keep)})
+    out.pop("upper_single_diagonal", None)     # claim 10: tests/test_single_diagonal.py
     return rehash(out)
 
 
