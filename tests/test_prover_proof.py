@@ -169,9 +169,11 @@ def test_committed_certificate_is_reproduced_byte_for_byte():
     configs, stats = enumeration("corner")
     cases = case_set("corner", False)
     res = certify(cases, PAPER_ALPHA, "corner", False, quiet=True)
+    from prover.single_diagonal import certify_single_diagonal
     from prover.upper import certify_upper
-    text = certificate.dumps(certificate.build(res, configs, cases, stats,
-                                               upper=certify_upper(cases, PAPER_ALPHA)))
+    text = certificate.dumps(certificate.build(
+        res, configs, cases, stats, upper=certify_upper(cases, PAPER_ALPHA),
+        single_diagonal=certify_single_diagonal(configs, cases, res, "corner")))
     committed = (CERTS / "corner-drop-alpha-0.309017.json").read_text()
     assert json.loads(committed)["tools"] == json.loads(text)["tools"] or pytest.skip(
         "tool versions differ from the committed certificate's")
