@@ -422,6 +422,16 @@ def compact(bg: Background, cuts: Cuts, w: Warp, st: Stencilled) -> Compacted:
     return Compacted(points, new_id[st.triangles], kind, source)
 
 
+def _largest_angle_bound(s: Settings) -> float | None:
+    """The committed certificate's largest angle under this mesher's diagonal rule
+    (degrees, tight: real meshes come within 0.01 deg of it), or ``None``.  It bounds the
+    angles of the exact positions; the float64 output is within rounding of them."""
+    cert = certified_bound(s.alpha, s.balance, s.keep_all_zero)
+    if cert is None or cert.upper_single_diagonal is None:
+        return None
+    return float(cert.upper_single_diagonal)
+
+
 def verify_angles(out: Compacted, bg: Background, cuts: Cuts, w: Warp, s: Settings) -> float:
     """Stage 7: every returned angle is at least the certified bound for the settings.
 
@@ -539,6 +549,8 @@ def mesh(
         Every angle, computed from the returned float64 points, is at least
         ``mesh.stats["angle_bound"]`` degrees: the committed certificate's bound for
         these settings (the README's table), or 0 when there is none.
+        ``mesh.stats["largest_angle_bound"]``: the certificate's largest angle under this
+        mesher's diagonal rule (degrees, for the exact positions; ``None`` without one).
 
     Raises
     ------
@@ -576,6 +588,7 @@ def mesh(
         cut_edges=int(cuts.edges.shape[0]),
         evaluations=user_f.evaluations,
         angle_bound=bound,
+        largest_angle_bound=_largest_angle_bound(s),
         origin=s.origin,
         seconds={"quadtree": t1 - t0, "fill": t2 - t1, "cuts": t3 - t2, "warp": t4 - t3,
                  "stencils": t5 - t4, "compact": t6 - t5, "verify": t7 - t6},

@@ -17,13 +17,18 @@ __all__ = ["CertifiedBound", "certified_bound"]
 
 @dataclass(frozen=True)
 class CertifiedBound:
-    """``degrees``: every angle of every mesh at these settings is at least this (exact)."""
+    """``degrees``: every angle of every mesh at these settings is at least this (exact);
+    ``upper_single_diagonal``: every angle is at most this for exact positions (the
+    certificate's largest angle under this mesher's diagonal rule, a tight bound;
+    ``upper`` is the one for any diagonal rule), ``None`` when not stated."""
 
     degrees: Fraction
     alpha: Fraction
     balance: str
     keep_all_zero: bool
     source: str
+    upper: Fraction | None = None                  # every angle is at most this (any diagonal rule)
+    upper_single_diagonal: Fraction | None = None  # the same for this mesher's diagonal rule
 
 
 @lru_cache(maxsize=32)
@@ -38,4 +43,5 @@ def certified_bound(alpha: float, balance: str, keep_all_zero: bool) -> Certifie
     if info is None or info.theta is None or info.theta <= 0:
         return None
     name = certificate_path(alpha, balance, keep_all_zero).name
-    return CertifiedBound(info.theta, info.alpha, balance, bool(keep_all_zero), name)
+    return CertifiedBound(info.theta, info.alpha, balance, bool(keep_all_zero), name,
+                          info.upper, info.upper_single_diagonal)

@@ -46,7 +46,10 @@ class BoundInfo:
 
     ``limiting`` holds the ids (``"K…"``, as in the certificates) of the cases attaining
     the bound; ``source`` says where it came from: ``"certificate"`` (a committed
-    certificate), ``"cache"`` or ``"certified"`` (computed by this call).
+    certificate), ``"cache"`` or ``"certified"`` (computed by this call).  From a
+    committed certificate also the certified largest angle: ``upper`` (any diagonal
+    rule) and ``upper_single_diagonal`` (the mesher's one diagonal rule), ``None``
+    when not stated.
     """
 
     alpha: Fraction
@@ -55,6 +58,8 @@ class BoundInfo:
     theta: Fraction | None
     limiting: tuple = ()
     source: str = "certified"
+    upper: Fraction | None = None                  # certified largest angle (certificate only)
+    upper_single_diagonal: Fraction | None = None  # the same under the mesher's diagonal rule
 
     @property
     def degrees(self) -> float | None:
@@ -117,7 +122,9 @@ def _from_certificate(a: Fraction, balance: str, keep: bool) -> BoundInfo | None
     theta = Fraction(h["threshold"]["degrees"])
     if Fraction(h["bound"]["degrees"]) != theta:
         raise ValueError(f"{path.name}: threshold and bound disagree")
-    return BoundInfo(a, balance, keep, theta, tuple(h["bound"]["limiting_cases"]), "certificate")
+    return BoundInfo(a, balance, keep, theta, tuple(h["bound"]["limiting_cases"]), "certificate",
+                     *(Fraction(h[k]["degrees"]) if k in h else None
+                       for k in ("upper", "upper_single_diagonal")))
 
 
 def committed_bound(alpha, balance: str = "corner", keep_all_zero: bool = False) -> BoundInfo | None:

@@ -143,6 +143,8 @@ def write_upper_section(w, run):
       "mesher's single diagonal rule cannot produce, and a big left neighbour (centre "
       "edge (-1,1)) forbids the split of the leaf's top by 2:1 balance: those bounds are "
       "sound for the model, not tight for this mesher.\n")
+    from .single_diagonal import write_report_section
+    write_report_section(w, run)
 
 
 def load_checker():

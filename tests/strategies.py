@@ -227,6 +227,7 @@ class Certified:
     keep: bool
     degrees: Fraction
     upper: Optional[Fraction] = None      # certified largest angle, when stated
+    upper_single_diagonal: Optional[Fraction] = None   # the same, the mesher's diagonal rule
 
     def __repr__(self):
         return f"Certified({self.name})"
@@ -242,7 +243,8 @@ def certificates() -> tuple:
         model, bound = obj["model"], obj["bound"]
         out.append(Certified(path.name, Fraction(model["alpha"]), model["balance"],
                              model["all_zero"] == "keep", Fraction(bound["degrees"]),
-                             Fraction(obj["upper"]["degrees"]) if "upper" in obj else None))
+                             *(Fraction(obj[k]["degrees"]) if k in obj else None
+                               for k in ("upper", "upper_single_diagonal"))))
     return tuple(out)
 
 
@@ -274,6 +276,15 @@ def upper_degrees(alpha: float, balance: str, keep: bool) -> Optional[float]:
     for c in certificates():
         if (float(c.alpha), c.balance, c.keep) == (float(alpha), balance, bool(keep)):
             return None if c.upper is None else float(c.upper)
+    return None
+
+
+def upper_single_diagonal_degrees(alpha: float, balance: str, keep: bool) -> Optional[float]:
+    """The certified largest angle under the mesher's diagonal rule (key
+    ``upper_single_diagonal``) of a committed certificate for these settings, or ``None``."""
+    for c in certificates():
+        if (float(c.alpha), c.balance, c.keep) == (float(alpha), balance, bool(keep)):
+            return None if c.upper_single_diagonal is None else float(c.upper_single_diagonal)
     return None
 
 

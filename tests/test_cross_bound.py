@@ -37,6 +37,7 @@ from strategies import (
     mesh_cases,
     threshold_cases,
     upper_degrees,
+    upper_single_diagonal_degrees,
     vertex_value_cases,
 )
 
@@ -63,6 +64,9 @@ def _check(case, bound_record, aim=False):
     upper = upper_degrees(case.alpha, case.balance, case.keep)
     if upper is not None:                  # and no angle above the certified largest
         assert_angles_at_most(m, upper)
+    tight = upper_single_diagonal_degrees(case.alpha, case.balance, case.keep)
+    if tight is not None:                  # nor above it for the mesher's own diagonal rule
+        assert_angles_at_most(m, tight)
     setting = _setting(case.alpha, case.balance, case.keep)
     bound_record.add(setting, smallest, bound, f"{case.dom.label[:160]}, h={case.h}")
     if aim:

@@ -125,6 +125,7 @@ def test_single_diagonal_largest_angle_is_approached(name, head, family):
           f"gap {bound - largest:.2e} deg")
     assert largest <= bound + 1e-9
     assert bound - largest < 0.01
+    assert m.stats["largest_angle_bound"] == bound      # what the mesher reports
 
 
 def test_every_certificate_has_a_construction():
