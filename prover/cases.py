@@ -80,52 +80,83 @@ class CaseSet:
         """The case sets for dropped and for kept all-zero triangles, in one pass: only
         the all-zero pattern yields cases whose three vertices all warp.
 
-        The keys of one stencil triangle depend only on its vertices' option lists, which
-        recur across configurations: each distinct tuple of option lists is expanded once
-        (as provisional case numbers), and a configuration's cases are the union of those
-        sets.  Under a rule with ``no_double`` (``paper-long-edge``) a key with two
-        vertices warping along the edge between them is left out."""
+        A case key of one stencil triangle picks one option per output vertex, and only
+        a vertex with sign 0 has several (one per warp vector).  So, per background
+        triangle, the warp vectors at each vertex (over all configurations) are numbered,
+        and every key of every template is numbered once, in a table indexed by the
+        numbers of its sign-0 vertices' vectors.  A configuration's cases are then, per
+        set of sign-0 vertices, one table look-up with its own vectors, shared by every
+        configuration with the same triangle and the same vectors there.  Under a rule
+        with ``no_double`` (``paper-long-edge``) a key with two vertices warping along
+        the edge between them is left out (-1 in the table)."""
         no_double = check_warp(warp).no_double
-        kept: dict = {}          # case key -> not excluded (decided once per key)
-
-        def keeps(k) -> bool:
-            got = kept.get(k)
-            if got is None:
-                got = kept[k] = not same_edge_warps(k)
-            return got
         templates = [(s, refs) for s in PATTERNS for refs in stencil(s, True)]
-        number: dict = {}        # case key -> provisional number
-        expanded: dict = {}      # tuple of option lists -> frozenset of numbers
+        zeros = [tuple(r[1] for r in refs if r[0] == "v" and s[r[1]] == 0)
+                 for s, refs in templates]
+        groups: dict = {}           # set of sign-0 vertices -> its templates
+        for t, z in enumerate(zeros):
+            groups.setdefault(tuple(sorted(z)), []).append(t)
+        stars = [tuple(tuple(warp_vectors(c, i)) for i in range(3)) for c in configs]
+        numbered: dict = {}         # (triangle, vertex) -> {warp vector: its number}
+        for c, ws in zip(configs, stars):
+            for i, w in enumerate(ws):
+                d = numbered.setdefault((c.triangle, i), {})
+                for e in w:
+                    d.setdefault(e, len(d))
+        number: dict = {}           # case key -> provisional number
+        tables: dict = {}           # (triangle, template) -> numbers, one axis per sign-0 vertex
+        for tri in dict.fromkeys(c.triangle for c in configs):
+            for t, (signs, refs) in enumerate(templates):
+                lists = [[("warp", tri[r[1]], e) for e in numbered[(tri, r[1])]]
+                         if r[0] == "v" and signs[r[1]] == 0 else
+                         [("fixed", tri[r[1]])] if r[0] == "v" else
+                         [("cut", tri[r[1]], tri[r[2]])] for r in refs]
+                tables[(tri, t)] = np.array(
+                    [number.setdefault(k, len(number))
+                     if not no_double or not same_edge_warps(k) else -1
+                     for k in map(canonical_rotation, itertools.product(*lists))],
+                    dtype=np.int64).reshape([len(numbered[(tri, i)]) for i in zeros[t]])
+        keys = sorted(number)       # renumber in key order: -1 stays -1
+        rank = np.full(len(keys) + 1, -1, dtype=np.int64)
+        rank[[number[k] for k in keys]] = np.arange(len(keys))
+        tables = {tk: rank[v] for tk, v in tables.items()}
+
+        shared: dict = {}           # (triangle, sign-0 vertices, their vectors) -> numbers
         per = []
-        for c in configs:
-            mine = set()
-            for signs, refs in templates:
-                options = tuple(tuple(_vertex_options(r, signs, c)) for r in refs)
-                got = expanded.get(options)
+        for c, ws in zip(configs, stars):
+            tri = c.triangle
+            parts = []
+            for z, ts in groups.items():
+                mk = (tri, z, tuple(ws[i] for i in z))
+                got = shared.get(mk)
                 if got is None:
-                    got = expanded[options] = frozenset(
-                        number.setdefault(k, len(number))
-                        for k in map(canonical_rotation, itertools.product(*options))
-                        if not no_double or keeps(k))
-                mine |= got
-            per.append(mine)
-        keys = list(number)
+                    pick = {i: np.fromiter((numbered[(tri, i)][e] for e in ws[i]), np.int64,
+                                           len(ws[i])) for i in z}
+                    got = np.concatenate([tables[(tri, t)][np.ix_(*(pick[i] for i in zeros[t]))]
+                                          .reshape(-1) for t in ts])
+                    got = shared[mk] = got[got >= 0]
+                parts.append(got)
+            mine = np.sort(np.concatenate(parts))
+            per.append(mine[np.concatenate(([True], mine[1:] != mine[:-1]))])
         keep = cls._from(keys, per)
-        all_warp = {n for n, k in enumerate(keys) if _all_warp(k)}
-        drop = cls._from(keys, [ks - all_warp for ks in per])
+        all_warp = np.array([_all_warp(k) for k in keys], dtype=bool)
+        drop = cls._from(keys, [ks[~all_warp[ks]] for ks in per])
         return drop, keep
 
     @classmethod
     def _from(cls, keys, per) -> "CaseSet":
-        """From provisional numbers into ``keys``: the used keys sorted, and each
-        configuration's sorted positions among them."""
-        used = sorted(set().union(*per), key=keys.__getitem__)
+        """From numbers into the sorted ``keys`` (``per``: per configuration, a sorted
+        array of distinct numbers): the used keys, and each configuration's positions
+        among them (still sorted: the map is increasing)."""
+        flags = np.zeros(len(keys), dtype=bool)
+        for ks in per:
+            flags[ks] = True
+        used = np.flatnonzero(flags)
         position = np.full(len(keys), -1, dtype=np.int64)
         position[used] = np.arange(len(used))
-        sorted_keys = [keys[n] for n in used]
+        sorted_keys = [keys[n] for n in used.tolist()]
         index = {k: n for n, k in enumerate(sorted_keys)}
-        per_config = [np.sort(position[np.fromiter(ks, np.int64, len(ks))]) for ks in per]
-        return cls(sorted_keys, index, per_config)
+        return cls(sorted_keys, index, [position[ks] for ks in per])
 
     def affine_endpoints(self):
         """Arrays ``A, B`` of shape (cases, 3, 2 ends, 2) in leaf units with every segment

@@ -6,6 +6,7 @@ import sys
 from fractions import Fraction
 
 import numpy as np
+import pytest
 
 from prover import lemma
 from prover.cases import CaseSet, _all_warp, case_keys, scaled_endpoints
@@ -15,6 +16,7 @@ from prover.enumeration import Configuration
 from prover.lattice import ROTATIONS
 from prover.pipeline import PAPER_ALPHA, Checks, case_set, enumeration
 from prover.stencils import PATTERNS
+from prover.warping import WARPS
 
 
 def test_canonical_is_the_smallest_image_under_every_rotation():
@@ -25,11 +27,12 @@ def test_canonical_is_the_smallest_image_under_every_rotation():
             assert image.canonical() == min(image.transformed(q) for q in ROTATIONS) == c
 
 
-def test_case_sets_equal_the_union_of_case_keys():
-    configs = enumeration("corner")[0][::53]
-    drop, keep = CaseSet.build_both(configs)
+@pytest.mark.parametrize("warp", WARPS)
+def test_case_sets_equal_the_union_of_case_keys(warp):
+    configs = enumeration("corner", warp)[0][::53]
+    drop, keep = CaseSet.build_both(configs, warp)
     for c, d, k in zip(configs, drop.per_config, keep.per_config):
-        plain = {key for s in PATTERNS for key in case_keys(c, s, True)}
+        plain = {key for s in PATTERNS for key in case_keys(c, s, True, warp)}
         assert {keep.keys[n] for n in k} == plain
         assert {drop.keys[n] for n in d} == {key for key in plain if not _all_warp(key)}
         assert list(k) == sorted(k) and list(d) == sorted(d)
