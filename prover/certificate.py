@@ -142,19 +142,97 @@ def build(result, configs, cases: CaseSet, stats: dict, upper=None,
     """The certificate object for a certified :class:`prover.certify.Result`; with an
     :class:`prover.upper.UpperResult` also the largest-angle bound (key ``upper``); a model
     variant of the warping rule is recorded as ``model.warp`` (absent: standard)."""
-    if warp not in WARPS:
-        raise ValueError(f"the {warp!r} reading is explored, not certified")
-    if not result.certified:
-        raise ValueError("no positive bound at this alpha: nothing to certify")
+    _check(result, warp)
+    alpha = result.alpha
+    obj = _assemble(result, configs, cases, stats, upper, warp,
+                    [{"id": config_id(c), "kind": c.kind, **_config_json_shared(c),
+                      "cases": int(len(idx)), "worst_case": case_id(cases.keys[worst])}
+                     for c, idx, worst in zip(configs, cases.per_config,
+                                              result.worst_per_config)],
+                    [case_json(k, alpha, w) for k, w in zip(cases.keys, result.witnesses)])
+    obj["sha256"] = sha256_hex(obj)
+    return obj
+
+
+def render(result, configs, cases: CaseSet, stats: dict, upper=None,
+           warp: str = STANDARD) -> str:
+    """``dumps(build(...))``, faster: each configuration and case row is rendered once,
+    as the compact sorted JSON both the file and the hash use, from text cached per
+    configuration, per case key and per segment vertex (tested equal to the plain
+    path)."""
+    _check(result, warp)
+    alpha = result.alpha
+    vertex = {}                               # descriptor -> its JSON at this alpha
+    witness = {}                              # (corner, vertex, enclosure) -> JSON
+
+    def case_line(key, w):
+        parts = []
+        for d in key:
+            got = vertex.get(d)
+            if got is None:
+                got = vertex[d] = _vertex_text(d, alpha)
+            parts.append(got)
+        wk = (w.corner, w.vertex, w.enclosure)
+        wt = witness.get(wk)
+        if wt is None:
+            lo, hi = _decimals(*w.enclosure, 12)
+            wt = witness[wk] = (f'{{"angle_degrees":["{lo}","{hi}"],"corner":'
+                                f'[{",".join(map(str, w.corner))}],"vertex":{w.vertex}}}')
+        return f'{{"id":"{case_id(key)}","vertices":[{",".join(parts)}],"witness":{wt}}}'
+
+    keys = cases.keys
+    obj = _assemble(result, configs, cases, stats, upper, warp,
+                    _Lines(f'{{"cases":{len(idx)},{_config_text(c)},"worst_case":'
+                           f'"{case_id(keys[worst])}"}}'
+                           for c, idx, worst in zip(configs, cases.per_config,
+                                                    result.worst_per_config)),
+                    _Lines(case_line(k, w) for k, w in zip(keys, result.witnesses)))
+    h = hashlib.sha256()
+    h.update(b"{")
+    for n, k in enumerate(sorted(obj)):
+        v = obj[k]
+        h.update(((b"," if n else b"") + json.dumps(k).encode("ascii") + b":"))
+        h.update(("[" + ",".join(v) + "]" if isinstance(v, _Lines)
+                  else canonical_json(v)).encode("ascii"))
+    h.update(b"}")
+    obj["sha256"] = h.hexdigest()
+    return dumps(obj)
+
+
+class _Lines(list):
+    """Rows of a certificate list already rendered as compact sorted JSON (ASCII)."""
+
+
+@lru_cache(maxsize=None)
+def _config_text(config) -> str:
+    """The constant fields of a configuration's row (``edges`` to ``triangle``, without
+    braces), as in its compact sorted JSON."""
+    row = {"id": config_id(config), "kind": config.kind, **_config_json_shared(config)}
+    return json.dumps(row, sort_keys=True, separators=(",", ":"))[1:-1]
+
+
+@lru_cache(maxsize=1 << 14)
+def _vertex_text(d, alpha: Fraction) -> str:
+    """One vertex of a case row (compact sorted JSON): :func:`case_json`'s entry."""
+    den = alpha.denominator * UNIT
+    seg = scaled_endpoints((d,), alpha)[0]
+    v = {"kind": d[0], "point": point_json(d[1])}
+    if d[0] == "warp":
+        v["edge"] = point_json(d[2])
+    elif d[0] == "cut":
+        v["to"] = point_json(d[2])
+    v["segment"] = [[ratio_str(x, den), ratio_str(y, den)] for (x, y) in seg]
+    return json.dumps(v, sort_keys=True, separators=(",", ":"))
+
+
+def _assemble(result, configs, cases: CaseSet, stats: dict, upper, warp: str,
+              config_rows, case_rows) -> dict:
+    """The certificate object (no hash yet) around its configuration and case rows."""
     alpha = result.alpha
     theta = fraction_str(result.theta)
-    policy = "keep" if result.keep_all_zero else "drop"
-    cfg_rows = []
     limiting = set(result.limiting)
-    for c, idx, worst in zip(configs, cases.per_config, result.worst_per_config):
-        row = {"id": config_id(c), "kind": c.kind, **_config_json_shared(c),
-               "cases": int(len(idx)), "worst_case": case_id(cases.keys[worst])}
-        cfg_rows.append((row, worst in limiting))
+    limiting_configs = sorted(config_id(c) for c, worst in zip(configs, result.worst_per_config)
+                              if worst in limiting)
     obj = {
         "format": FORMAT,
         "statement": (
@@ -165,7 +243,7 @@ def build(result, configs, cases: CaseSet, stats: dict, upper=None,
             "[alpha, 1 - alpha] of their edge and of warped vertices on [v, v + alpha e) "
             f"of an incident edge e, is counter-clockwise and has every angle >= {theta} "
             "degrees." + WARP_STATEMENTS.get(warp, "")),
-        "model": {"alpha": fraction_str(alpha), "balance": result.mode, "all_zero": policy,
+        "model": {"alpha": fraction_str(alpha), "balance": result.mode, "all_zero": policy_of(result),
                   "stencil": STENCIL_RULE, "quad_rule": QUAD_RULE},
         "tools": tools(),
         "enumeration": {"neighbourhoods": stats["neighbourhoods"],
@@ -175,9 +253,9 @@ def build(result, configs, cases: CaseSet, stats: dict, upper=None,
         "bound": {"degrees": theta,
                   "min_angle_degrees": _decimal_pair(*result.min_enclosure),
                   "limiting_cases": sorted(case_id(cases.keys[k]) for k in result.limiting),
-                  "limiting_configurations": sorted(r["id"] for r, lim in cfg_rows if lim)},
-        "configurations": [r for r, _ in cfg_rows],
-        "cases": [case_json(k, alpha, w) for k, w in zip(cases.keys, result.witnesses)],
+                  "limiting_configurations": limiting_configs},
+        "configurations": config_rows,
+        "cases": case_rows,
     }
     if upper is not None:
         from .upper import to_json
@@ -187,8 +265,18 @@ def build(result, configs, cases: CaseSet, stats: dict, upper=None,
                    + rows[at:])
     if warp != STANDARD:
         obj["model"]["warp"] = warp
-    obj["sha256"] = sha256_hex(obj)
     return obj
+
+
+def _check(result, warp: str) -> None:
+    if warp not in WARPS:
+        raise ValueError(f"the {warp!r} reading is explored, not certified")
+    if not result.certified:
+        raise ValueError("no positive bound at this alpha: nothing to certify")
+
+
+def policy_of(result) -> str:
+    return "keep" if result.keep_all_zero else "drop"
 
 
 def dumps(obj) -> str:
@@ -198,7 +286,11 @@ def dumps(obj) -> str:
     for n, k in enumerate(keys):
         end = "," if n < len(keys) - 1 else ""
         v = obj[k]
-        if isinstance(v, list) and v and isinstance(v[0], dict):
+        if isinstance(v, _Lines) and v:
+            lines.append(f" {json.dumps(k)}: [")
+            lines.append(",\n".join("  " + item for item in v))
+            lines.append(" ]" + end)
+        elif isinstance(v, list) and v and isinstance(v[0], dict):
             lines.append(f" {json.dumps(k)}: [")
             for m, item in enumerate(v):
                 sep = "," if m < len(v) - 1 else ""

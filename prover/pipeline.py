@@ -94,9 +94,9 @@ def prove_variant(run: Run, warp: str, mode: str, outdir: Path, quiet: bool) -> 
             if res.certified:
                 up = run.variant_uppers[(warp, mode, keep, alpha)] = certify_upper(
                     sets[keep], alpha)
-                obj = certificate.build(res, configs, sets[keep], stats, upper=up, warp=warp)
                 path = variant_dir(outdir, warp) / certificate_name(mode, keep, alpha)
-                path.write_text(certificate.dumps(obj))
+                path.write_text(certificate.render(res, configs, sets[keep], stats,
+                                                   upper=up, warp=warp))
                 run.files.append(path)
     run.phases[f"{warp}: enumeration and cases"] = t1 - t0
     run.phases[f"{warp}: bisection and certification"] = time.perf_counter() - t1
@@ -132,9 +132,8 @@ def prove_mode(mode: str, outdir: Path, quiet: bool, warps=WARPS) -> Run:
             run.results[(mode, keep, alpha)] = res
             if res.certified:
                 up = run.uppers[(mode, keep, alpha)] = certify_upper(sets[keep], alpha)
-                obj = certificate.build(res, configs, sets[keep], stats, upper=up)
                 path = outdir / certificate_name(mode, keep, alpha)
-                path.write_text(certificate.dumps(obj))
+                path.write_text(certificate.render(res, configs, sets[keep], stats, upper=up))
                 run.files.append(path)
     run.phases["certification and writing"] = time.perf_counter() - t2
     for warp in warps:

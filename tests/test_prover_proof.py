@@ -13,7 +13,7 @@ from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from prover import certificate, intervals as I, lemma
-from prover.cases import scaled_endpoints
+from prover.cases import CaseSet, scaled_endpoints
 from prover.certify import certify, corner_products
 from prover.pipeline import PAPER_ALPHA, case_set, enumeration
 from prover.stencils import PATTERNS, stencil
@@ -176,6 +176,24 @@ def test_committed_certificate_is_reproduced_byte_for_byte():
     assert json.loads(committed)["tools"] == json.loads(text)["tools"] or pytest.skip(
         "tool versions differ from the committed certificate's")
     assert text == committed
+
+
+def test_rendered_certificate_equals_the_plain_one():
+    """``certificate.render`` (the pipeline's) writes what ``dumps(build(...))`` does, here
+    for a variant certificate (``model.warp``) over a slice of the configurations."""
+    from prover.upper import certify_upper
+    from prover.warping import PAPER_LONG_EDGE
+    configs, stats = enumeration("corner", PAPER_LONG_EDGE)
+    cases = CaseSet.build(configs[::40], True, PAPER_LONG_EDGE)
+    alpha = Fraction(261631, 10**6)
+    res = certify(cases, alpha, "corner", True, quiet=True)
+    up = certify_upper(cases, alpha)
+    plain = certificate.dumps(certificate.build(res, configs[::40], cases, stats, upper=up,
+                                                warp=PAPER_LONG_EDGE))
+    fast = certificate.render(res, configs[::40], cases, stats, upper=up, warp=PAPER_LONG_EDGE)
+    assert fast == plain
+    obj = json.loads(fast)
+    assert certificate.sha256_hex({k: v for k, v in obj.items() if k != "sha256"}) == obj["sha256"]
 
 
 def test_certificate_hash_and_ids():
