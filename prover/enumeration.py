@@ -156,3 +156,15 @@ def enumerate_configurations(mode: str, warp: str = STANDARD) -> tuple[list[Conf
     stats = {"neighbourhoods": patches, "configurations": len(configs),
              "by_kind": dict(sorted(Counter(c.kind for c in configs).items()))}
     return configs, stats
+
+
+def without_long(configs, stats) -> tuple[list[Configuration], dict]:
+    """The standard rule's enumeration from a long-edge reading's (same balance mode):
+    its configurations less their ``long`` edges.  The triangle and edge stars of a
+    configuration do not depend on the reading (a leaf's long edges at a vertex are among
+    its edges there), and the canonical image of a configuration, being the smallest
+    ``(triangle, edges, long)``, has the smallest ``(triangle, edges)``: so this is the
+    set :func:`enumerate_configurations` finds under the standard rule (tested)."""
+    out = sorted({Configuration(c.triangle, c.edges) for c in configs})
+    return out, {"neighbourhoods": stats["neighbourhoods"], "configurations": len(out),
+                 "by_kind": dict(sorted(Counter(c.kind for c in out).items()))}

@@ -11,12 +11,12 @@ from pathlib import Path
 from . import certificate
 from .cases import CaseSet
 from .certify import certify
-from .enumeration import enumerate_configurations
+from .enumeration import enumerate_configurations, without_long
 from .neighbourhood import BALANCE_MODES
 from .progress import Progress
 from .search import AlphaSearch
 from .upper import certify_upper
-from .warping import STANDARD, WARPS, check_alpha
+from .warping import READINGS, STANDARD, WARPS, check_alpha
 
 PAPER_ALPHA = Fraction(309017, 10**6)
 POLICIES = (False, True)          # keep_all_zero
@@ -36,10 +36,21 @@ def variant_dir(outdir: Path, warp: str) -> Path:
     return outdir if warp == STANDARD else outdir / warp
 
 
-@lru_cache(maxsize=None)
+_ENUMERATED: dict = {}              # (mode, warp) -> (configs, stats)
+
+
 def enumeration(mode: str, warp: str = STANDARD):
-    """Cached ``(configs, stats)`` of :func:`enumerate_configurations`."""
-    return enumerate_configurations(mode, warp)
+    """Cached ``(configs, stats)`` of :func:`enumerate_configurations`; the standard
+    rule's is derived (:func:`prover.enumeration.without_long`) from a long-edge
+    reading's of the same mode when that one is cached already."""
+    got = _ENUMERATED.get((mode, warp))
+    if got is None:
+        other = next((v for (m, w), v in _ENUMERATED.items()
+                      if m == mode and READINGS[w].long), None)
+        got = _ENUMERATED[(mode, warp)] = (
+            without_long(*other) if warp == STANDARD and other else
+            enumerate_configurations(mode, warp))
+    return got
 
 
 @lru_cache(maxsize=None)
@@ -103,8 +114,15 @@ def prove_variant(run: Run, warp: str, mode: str, outdir: Path, quiet: bool) -> 
 
 
 def prove_mode(mode: str, outdir: Path, quiet: bool, warps=WARPS) -> Run:
-    """Everything for one balance mode (run in its own process)."""
+    """Everything for one balance mode under each warping rule of ``warps`` (run in its
+    own process).  A model variant is enumerated first: the standard rule's enumeration is
+    its projection (:func:`enumeration`)."""
     run = Run()
+    variants = [w for w in warps if w != STANDARD]
+    if STANDARD in warps and variants:
+        t0 = time.perf_counter()
+        enumeration(mode, variants[0])
+        run.phases["enumeration shared by the rules"] = time.perf_counter() - t0
     if STANDARD not in warps:
         for warp in warps:
             prove_variant(run, warp, mode, outdir, quiet)
@@ -136,9 +154,8 @@ def prove_mode(mode: str, outdir: Path, quiet: bool, warps=WARPS) -> Run:
                 path.write_text(certificate.render(res, configs, sets[keep], stats, upper=up))
                 run.files.append(path)
     run.phases["certification and writing"] = time.perf_counter() - t2
-    for warp in warps:
-        if warp != STANDARD:
-            prove_variant(run, warp, mode, outdir, quiet)
+    for warp in variants:
+        prove_variant(run, warp, mode, outdir, quiet)
     return run
 
 
@@ -182,8 +199,8 @@ class Checks:
 
 def prove(outdir: Path, quiet: bool = False, out=sys.stdout, jobs: int = 2,
           check: bool = False, warps=WARPS) -> Run:
-    """Both balance modes under each warping rule of ``warps`` (one task per mode and
-    rule, in parallel when ``jobs > 1``), then the report (written when the standard rule
+    """Both balance modes under each warping rule of ``warps`` (one task per mode, in
+    parallel when ``jobs > 1``; a mode's rules share its enumeration), then the report (written when the standard rule
     is among ``warps``); with ``check``, the independent checker on every certificate as
     soon as its task is done, overlapping the rest (``Run.check_status`` is its worst exit
     status)."""
@@ -194,19 +211,19 @@ def prove(outdir: Path, quiet: bool = False, out=sys.stdout, jobs: int = 2,
             old.unlink()
     checks = Checks(jobs) if check else None
     t0 = time.perf_counter()
-    tasks = [(w, m) for w in WARPS if w in warps for m in BALANCE_MODES]
+    rules = tuple(w for w in WARPS if w in warps)
     if jobs > 1:
         from concurrent.futures import ProcessPoolExecutor, as_completed
-        with ProcessPoolExecutor(max_workers=min(jobs, len(tasks))) as ex:
-            futures = [ex.submit(prove_mode, m, outdir, quiet, (w,)) for w, m in tasks]
+        with ProcessPoolExecutor(max_workers=min(jobs, len(BALANCE_MODES))) as ex:
+            futures = [ex.submit(prove_mode, m, outdir, quiet, rules) for m in BALANCE_MODES]
             for f in as_completed(futures):
                 if checks:
                     checks.submit(f.result().files)
             parts = [f.result() for f in futures]
     else:
         parts = []
-        for w, m in tasks:
-            parts.append(prove_mode(m, outdir, quiet, (w,)))
+        for m in BALANCE_MODES:
+            parts.append(prove_mode(m, outdir, quiet, rules))
             if checks:
                 checks.submit(parts[-1].files)
     run = Run()

@@ -148,3 +148,12 @@ def test_centre_of_a_split_leaf_has_its_spokes():
              Square(8, -8, 8), leaf)
     star = fill.edges_at(leaf, fill.SPLIT, (4, 4), known)
     assert star == {(-4, -4), (4, -4), (4, 4), (-4, 4), (4, 0)}
+
+
+@pytest.mark.parametrize("mode", ["corner", "edge"])
+def test_standard_enumeration_is_the_long_edge_one_without_long_edges(mode):
+    """The pipeline derives the standard rule's enumeration from the variant's."""
+    from prover.enumeration import enumerate_configurations, without_long
+    from prover.warping import PAPER_LONG_EDGE
+    assert without_long(*enumerate_configurations(mode, PAPER_LONG_EDGE)) == \
+        enumerate_configurations(mode)
