@@ -71,10 +71,17 @@ def config_json(config):
     """What a configuration's id hashes: triangle and edges, and the long own edges when
     the configuration has them (``paper-long-edge`` rule only)."""
     out = {"triangle": [point_json(p) for p in config.triangle],
-           "edges": [[point_json(e) for e in es] for es in config.edges]}
+           "edges": [_star_json(es) for es in config.edges]}
     if config.long:
-        out["long_edges"] = [[point_json(e) for e in es] for es in config.long]
+        out["long_edges"] = [_star_json(es) for es in config.long]
     return out
+
+
+@lru_cache(maxsize=None)
+def _star_json(es) -> list:
+    """``[point_json(e) for e in es]``, once per edge star (stars recur across
+    configurations; read-only: only serialised)."""
+    return [point_json(e) for e in es]
 
 
 @lru_cache(maxsize=None)
@@ -163,7 +170,7 @@ def render(result, configs, cases: CaseSet, stats: dict, upper=None,
     _check(result, warp)
     alpha = result.alpha
     vertex = {}                               # descriptor -> its JSON at this alpha
-    witness = {}                              # (corner, vertex, enclosure) -> JSON
+    witness = {}                              # (corner, vertex, cross, dot) -> JSON
 
     def case_line(key, w):
         parts = []
@@ -172,7 +179,7 @@ def render(result, configs, cases: CaseSet, stats: dict, upper=None,
             if got is None:
                 got = vertex[d] = _vertex_text(d, alpha)
             parts.append(got)
-        wk = (w.corner, w.vertex, w.enclosure)
+        wk = (w.corner, w.vertex, w.cross, w.dot)   # the enclosure is a function of these
         wt = witness.get(wk)
         if wt is None:
             lo, hi = _decimals(*w.enclosure, 12)

@@ -16,10 +16,11 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from fractions import Fraction
 from functools import lru_cache
+from math import gcd
 
 import numpy as np
 
-from . import intervals as I
+from . import batch, intervals as I
 from . import lemma
 from .cases import CORNERS, CaseSet, scaled_endpoints
 from .progress import Progress
@@ -79,9 +80,29 @@ class Result:
         return self.theta is not None
 
 
-def exact_witnesses(cases: CaseSet, alpha: Fraction, progress=None):
+def exact_witnesses(cases: CaseSet, alpha: Fraction, progress=None, products=None):
     """Witness of every case; ``None`` for a case that is inverted or degenerate at
-    some endpoint combination (then no positive bound exists at this alpha)."""
+    some endpoint combination (then no positive bound exists at this alpha).  Every case
+    at once (:mod:`prover.batch`), exactly; ``products``: its corner products if known."""
+    cross, dots = products or batch.corner_products(batch.scaled_ends(cases, alpha))
+    n = len(cases.keys)
+    ok = (cross > 0).all(axis=1) if n else np.zeros(0, bool)
+    rows = np.flatnonzero(ok)
+    num = dots[rows].reshape(len(rows), 24)
+    den = np.repeat(cross[rows], 3, axis=1)
+    best = batch.first_largest_ratio(num, den) if len(rows) else np.zeros(0, np.int64)
+    out = [None] * n
+    picked = zip(rows.tolist(), best.tolist(), num[np.arange(len(rows)), best].tolist(),
+                 den[np.arange(len(rows)), best].tolist())
+    for k, j, d, c in picked:
+        out[k] = Witness(CORNERS[j // 3], j % 3, int(c), int(d))
+    if progress:
+        progress.advance(n)
+    return out
+
+
+def exact_witnesses_plain(cases: CaseSet, alpha: Fraction):
+    """:func:`exact_witnesses` one case at a time (the definition; for tests)."""
     out = []
     for key in cases.keys:
         ends = scaled_endpoints(key, alpha)
@@ -97,8 +118,6 @@ def exact_witnesses(cases: CaseSet, alpha: Fraction, progress=None):
                 if best is None or d * bc > bd * cross:      # smaller_angle, inlined
                     best, bc, bd = (corner, v), cross, d
         out.append(None if best is None else Witness(best[0], best[1], bc, bd))
-        if progress:
-            progress.advance()
     return out
 
 
@@ -132,6 +151,18 @@ def exact_claims(key, alpha: Fraction, t: Fraction) -> bool:
     return True
 
 
+def all_claims(products, t: Fraction):
+    """:func:`exact_claims` for every case at once, from its corner products (exact
+    integers: ``t``'s numerator times a dot product is a Python integer)."""
+    cross, dots = products
+    tn, td = t.numerator, t.denominator
+    tdc = batch.exact(cross) * td
+    ok = (cross > 0).all(axis=1)
+    for v in range(3):
+        ok &= (tdc >= batch.exact(dots[:, :, v]) * tn).astype(bool).all(axis=1)
+    return ok
+
+
 def directions(key, alpha: Fraction):
     """Exact segment direction of each vertex (leaf units scaled by q), for the lemma."""
     return [(e[1][0] - e[0][0], e[1][1] - e[0][1]) for e in scaled_endpoints(key, alpha)]
@@ -148,7 +179,9 @@ def certify(cases: CaseSet, alpha: Fraction, mode: str, keep_all_zero: bool,
     tag = f"a={float(alpha):.6f} {mode}/{'keep' if keep_all_zero else 'drop'}"
     n = len(cases.keys)
     bar = Progress(f"exact witnesses {tag}", n, quiet)
-    wit = exact_witnesses(cases, alpha, bar)
+    E = batch.scaled_ends(cases, alpha)
+    products = batch.corner_products(E)
+    wit = exact_witnesses(cases, alpha, bar, products)
     bar.close()
     res = Result(alpha, mode, keep_all_zero, wit)
     res.inverted = [k for k, w in enumerate(wit) if w is None]
@@ -163,8 +196,13 @@ def certify(cases: CaseSet, alpha: Fraction, mode: str, keep_all_zero: bool,
     b = wit[worst]
     res.limiting = [k for k in range(n)
                     if not smaller_angle(b.cross, b.dot, wit[k].cross, wit[k].dot)]
+    enclosures: dict = {}                  # (cross, dot) -> enclosure
     for w in wit:
-        w.enclosure = angle_enclosure(Fraction(w.cross, w.dot) if w.dot else None, prec)
+        got = enclosures.get((w.cross, w.dot))
+        if got is None:
+            got = enclosures[(w.cross, w.dot)] = angle_enclosure(
+                Fraction(w.cross, w.dot) if w.dot else None, prec)
+        w.enclosure = got
     lo, hi = wit[worst].enclosure
     res.min_enclosure = (I.round_down(lo, 12), I.round_up(hi, 12))
     theta = I.round_down(lo - Fraction(1, 10**9), BOUND_DIGITS)
@@ -173,12 +211,13 @@ def certify(cases: CaseSet, alpha: Fraction, mode: str, keep_all_zero: bool,
     t = I.round_up(I.tan_upper(theta), TANGENT_DIGITS)
 
     bar = Progress(f"angle tests and lemma {tag}", n, quiet)
-    for k, key in enumerate(cases.keys):
-        if not exact_claims(key, alpha, t):
-            raise CertificationError(f"angle test failed for case {k} {key}")
-        if not lemma.check(directions(key, alpha), t):
-            raise CertificationError(f"lemma hypothesis fails for case {k} {key}")
-        bar.advance()
+    claims = all_claims(products, t)
+    hypothesis = lemma.check_many(E[:, :, 1] - E[:, :, 0], t)
+    for k in np.flatnonzero(~(claims & hypothesis)).tolist()[:1]:
+        if not claims[k]:
+            raise CertificationError(f"angle test failed for case {k} {cases.keys[k]}")
+        raise CertificationError(f"lemma hypothesis fails for case {k} {cases.keys[k]}")
+    bar.advance(n)
     bar.close()
     res.theta, res.tangent = theta, t
     res.worst_per_config = worst_per_config(wit, cases.per_config or [])
@@ -187,8 +226,13 @@ def certify(cases: CaseSet, alpha: Fraction, mode: str, keep_all_zero: bool,
 
 def worst_per_config(wit, per_config) -> list:
     """Per configuration, its case with the smallest angle (the first such position
-    when several tie): ranks of the exact cotangents, then one argmax per row."""
-    cots = [Fraction(w.dot, w.cross) for w in wit]
-    order = {q: r for r, q in enumerate(sorted(set(cots)))}
-    rank = np.fromiter((order[q] for q in cots), np.int64, len(cots))
+    when several tie): ranks of the exact cotangents, then one argmax per row.  The
+    cotangents ``dot / cross`` are reduced integer pairs (``cross > 0``), ranked by
+    exact comparison of their distinct values."""
+    pairs = []
+    for w in wit:
+        g = gcd(w.dot, w.cross)
+        pairs.append((w.dot // g, w.cross // g))
+    order = {q: r for r, q in enumerate(sorted(set(pairs), key=lambda q: Fraction(*q)))}
+    rank = np.fromiter((order[q] for q in pairs), np.int64, len(pairs))
     return [int(idx[np.argmax(rank[idx])]) for idx in per_config]

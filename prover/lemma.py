@@ -15,6 +15,8 @@ from __future__ import annotations
 from fractions import Fraction
 from functools import lru_cache
 
+import numpy as np
+
 
 @lru_cache(maxsize=1)
 def _symbols():
@@ -89,16 +91,34 @@ def check(directions, t: Fraction) -> bool:
     t = Fraction(t)
     if t < 0:
         return False
+    return all(_verdict(k, dx, dy, t) for k, (dx, dy) in enumerate(directions))
+
+
+def check_many(directions, t: Fraction):
+    """:func:`check` for every row of ``directions`` (an array (cases, 3, 2) of exact
+    integers): a boolean array."""
+    t = Fraction(t)
+    n = len(directions)
+    if t < 0:
+        return np.zeros(n, dtype=bool)
+    ok = np.ones(n, dtype=bool)
+    for k in range(3):
+        seen: dict = {}
+        col = directions[:, k].tolist()
+        ok &= np.fromiter((seen[d] if d in seen else seen.setdefault(d, _verdict(k, *d, t))
+                           for d in map(tuple, col)), bool, n)
+    return ok
+
+
+def _verdict(k: int, dx: int, dy: int, t: Fraction) -> bool:
+    """Every ``s_k^2`` coefficient is <= 0 for direction ``(dx, dy)`` at vertex ``k``."""
     verdicts = _verdicts(t)
-    for k, (dx, dy) in enumerate(directions):
-        ok = verdicts.get((k, dx, dy))
-        if ok is None:
-            ok = verdicts[(k, dx, dy)] = all(
-                coeffs[k](Fraction(dx), Fraction(dy), t) <= 0
-                for coeffs in square_coefficients().values())
-        if not ok:
-            return False
-    return True
+    ok = verdicts.get((k, dx, dy))
+    if ok is None:
+        ok = verdicts[(k, dx, dy)] = all(
+            coeffs[k](Fraction(dx), Fraction(dy), t) <= 0
+            for coeffs in square_coefficients().values())
+    return ok
 
 
 @lru_cache(maxsize=8)

@@ -29,7 +29,9 @@ from dataclasses import dataclass
 from fractions import Fraction
 from math import isqrt
 
-from . import intervals as I
+import numpy as np
+
+from . import batch, intervals as I
 from .cases import CaseSet, scaled_endpoints
 from .lattice import fraction_str
 
@@ -247,6 +249,67 @@ def float_peak(ends) -> float:
     return best
 
 
+def _products_all(A, B, C):
+    """:func:`_products` for arrays of points (..., 2)."""
+    ab0, ab1 = B[..., 0] - A[..., 0], B[..., 1] - A[..., 1]
+    ac0, ac1 = C[..., 0] - A[..., 0], C[..., 1] - A[..., 1]
+    return ab0 * ac0 + ab1 * ac1, ab0 * ac1 - ab1 * ac0
+
+
+def _vertex_corners(E):
+    """For each vertex ``a`` and each ends ``(eb, ec)`` of the other two: ``(A0, A1, B,
+    C)`` arrays over the cases, in :func:`float_peak`'s order."""
+    for a in range(3):
+        b, c = (a + 1) % 3, (a + 2) % 3
+        for eb in (0, 1):
+            for ec in (0, 1):
+                yield E[:, a, 0], E[:, a, 1], E[:, b, eb], E[:, c, ec]
+
+
+def float_peaks(E) -> np.ndarray:
+    """:func:`float_peak` of every case at once (floating point, only to shortlist)."""
+    best = np.full(E.shape[0], np.inf)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        for A0, A1, B, C in _vertex_corners(E):
+            n0i, d0i = _products_all(A0, B, C)
+            m1i, e1i = _products_all(A1, B, C)
+            dA = A1 - A0
+            n2i = dA[:, 0] * dA[:, 0] + dA[:, 1] * dA[:, 1]
+            n0, d0, m1, e1, n2 = (x.astype(float) for x in (n0i, d0i, m1i, e1i, n2i))
+            best = np.minimum(best, np.minimum(n0 / d0, m1 / e1))
+            n1, d1 = (m1i - n0i - n2i).astype(float), (e1i - d0i).astype(float)
+            disc = (n2 * d0) ** 2 - n2 * d1 * (n1 * d0 - n0 * d1)
+            s = -n1 / (2 * n2)
+            inner = (n2 != 0) & (d1 == 0) & (0 < s) & (s < 1)
+            best = np.where(inner, np.minimum(best, (n0 + s * (n1 + s * n2)) / d0), best)
+            root = np.sqrt(np.where(disc >= 0, disc, 0))
+            for r in (root, -root):
+                s = (-n2 * d0 + r) / (n2 * d1)
+                inner = (n2 != 0) & (d1 != 0) & (disc >= 0) & (0 < s) & (s < 1)
+                val = (n0 + s * (n1 + s * n2)) / (d0 + s * d1)
+                best = np.where(inner, np.minimum(best, val), best)
+    return best
+
+
+def passes_all(E, cot_num: int, cot_den: int) -> np.ndarray:
+    """:func:`passes` for every case at once, exactly (Python integers where products
+    of the threshold's numerator or denominator appear)."""
+    ok = np.ones(E.shape[0], dtype=bool)
+    for A0, A1, B, C in _vertex_corners(E):
+        dA = A1 - A0
+        lead = batch.exact(dA[:, 0] * dA[:, 0] + dA[:, 1] * dA[:, 1]) * cot_den
+        n0, d0 = (batch.exact(x) for x in _products_all(A0, B, C))
+        n1, d1 = (batch.exact(x) for x in _products_all(A1, B, C))
+        v0 = n0 * cot_den - d0 * cot_num
+        v1 = n1 * cot_den - d1 * cot_num
+        lin = v1 - v0 - lead
+        ok &= (v0 >= 0).astype(bool) & (v1 >= 0).astype(bool)
+        dip = ((lead > 0) & (-lin > 0) & (-lin < 2 * lead)
+               & (4 * lead * v0 < lin * lin)).astype(bool)
+        ok &= ~dip
+    return ok
+
+
 SHORTLIST = 1e-9        # relative margin of the float shortlist (float error is ~1e-15)
 
 
@@ -254,11 +317,11 @@ def certify_upper(cases: CaseSet, alpha: Fraction) -> UpperResult:
     """The largest angle over all cases, exactly located and enclosed; a decimal bound
     ``Phi`` just above it; a rational ``c >= cot(Phi)``; every case passes the test."""
     alpha = Fraction(alpha)
-    ends_of = [scaled_endpoints(k, alpha) for k in cases.keys]
-    approx = [float_peak(e) for e in ends_of]
-    least = min(approx)
-    near = [n for n, v in enumerate(approx) if v <= least + SHORTLIST * (1 + abs(least))]
-    peaks = {n: case_peak(ends_of[n]) for n in near}
+    E = batch.scaled_ends(cases, alpha)
+    approx = float_peaks(E)
+    least = float(approx.min())
+    near = np.flatnonzero(approx <= least + SHORTLIST * (1 + abs(least))).tolist()
+    peaks = {n: case_peak(scaled_endpoints(cases.keys[n], alpha)) for n in near}
     top = near[0]
     for n in near:
         if peaks[n].cot.compare(peaks[top].cot) < 0:
@@ -267,9 +330,9 @@ def certify_upper(cases: CaseSet, alpha: Fraction) -> UpperResult:
     lo, hi = degrees_enclosure(peaks[top].cot)
     phi = I.round_up(hi + Fraction(1, 10**9), BOUND_DIGITS)
     c = cotangent_at_least(phi)
-    for n, e in enumerate(ends_of):
-        if not passes(e, c.numerator, c.denominator):
-            raise UpperBoundError(f"case {n} {cases.keys[n]} fails the largest-angle test")
+    ok = passes_all(E, c.numerator, c.denominator)
+    for n in np.flatnonzero(~ok).tolist()[:1]:
+        raise UpperBoundError(f"case {n} {cases.keys[n]} fails the largest-angle test")
     return UpperResult(phi, c, (I.round_down(lo, 12), I.round_up(hi, 12)), limiting,
                        top, peaks[top])
 

@@ -88,3 +88,49 @@ def test_checks_report_the_worst_checker_status(tmp_path, capsys):
     checks = Checks(1, checker)
     checks.submit(paths[:1])
     assert checks.wait(sys.stdout) == 0
+
+
+# Every case at once (prover.batch) against one case at a time: int64 when the alpha's
+# denominator is small, Python integers (object arrays) when it is not.
+BATCH_ALPHAS = [PAPER_ALPHA, Fraction(10**12 + 1, 3 * 10**12 + 7)]
+
+
+@pytest.mark.parametrize("alpha", BATCH_ALPHAS)
+def test_batch_witnesses_and_claims_equal_the_plain_ones(alpha):
+    from prover import batch
+    from prover.certify import all_claims, exact_witnesses, exact_witnesses_plain
+    cases = case_set("corner", True)
+    E = batch.scaled_ends(cases, alpha)
+    assert (E.dtype == object) == (alpha.denominator > 10**6)
+    fast, plain = exact_witnesses(cases, alpha), exact_witnesses_plain(cases, alpha)
+    assert [vars(w) for w in fast] == [vars(w) for w in plain]
+    worst = max(range(len(plain)), key=lambda k: Fraction(plain[k].dot, plain[k].cross))
+    t = Fraction(plain[worst].cross, plain[worst].dot)        # tight for the worst case
+    for tt in (t, t + Fraction(1, 10**12)):
+        claims = all_claims(batch.corner_products(E), tt)
+        assert [bool(c) for c in claims[::41]] == [exact_claims(k, alpha, tt)
+                                                  for k in cases.keys[::41]]
+    assert not all_claims(batch.corner_products(E), t + Fraction(1, 10**12)).all()
+
+
+@pytest.mark.parametrize("alpha", BATCH_ALPHAS)
+def test_batch_upper_tests_equal_the_plain_ones(alpha):
+    from prover import batch, upper
+    cases = case_set("edge", False)
+    E = batch.scaled_ends(cases, alpha)
+    peaks = upper.float_peaks(E)
+    seen = set()
+    for c in (Fraction(-1, 3), Fraction(-3, 10), Fraction(-1, 5)):
+        ok = upper.passes_all(E, c.numerator, c.denominator)
+        for n in range(0, len(cases.keys), 29):
+            ends = scaled_endpoints(cases.keys[n], alpha)
+            assert ok[n] == upper.passes(ends, c.numerator, c.denominator)
+            assert abs(peaks[n] - upper.float_peak(ends)) <= 1e-12 * (1 + abs(peaks[n]))
+            seen.add(bool(ok[n]))
+    assert seen == {True, False}              # both answers occur among the sampled cases
+
+
+def test_lemma_check_many_is_check_per_row():
+    dirs = np.array([[(1, 0), (0, 2), (0, 0)], [(3, -1), (0, 0), (2, 2)]] * 3)
+    for t in (Fraction(1, 10), Fraction(-1, 10)):
+        assert list(lemma.check_many(dirs, t)) == [lemma.check(d.tolist(), t) for d in dirs]
