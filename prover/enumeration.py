@@ -99,9 +99,12 @@ def _triangle_image(triangle, sym):
     return (tri[0], tri[2], tri[1]) if det(sym) < 0 else tuple(tri)
 
 
-def _configurations_of(patch: tuple[Square, ...], mode: str, warp: str = STANDARD):
+def _configurations_of(patch: tuple[Square, ...], mode: str, warp: str = STANDARD,
+                       done: set | None = None):
     """Every configuration of the triangles of ``L`` in neighbourhood ``patch``: per
-    vertex the edge stars, then (under a long-edge reading of ``warp``) the long edges."""
+    vertex the edge stars, then (under a long-edge reading of ``warp``) the long edges.
+    ``done``: the (triangle, leaf contribution, neighbours' options) already expanded
+    for earlier patches, whose configurations are not yielded again (added to it)."""
     scope = check_warp(warp).long
     leaf = Square(*LEAF)
     known = patch + (leaf,)
@@ -133,13 +136,20 @@ def _configurations_of(patch: tuple[Square, ...], mode: str, warp: str = STANDAR
                 contribs = {contribution(q, st, tri) for st in q_states[q]}
                 contribs.discard((frozenset(),) * len(base))
                 if contribs:
-                    options.append(sorted(contribs, key=lambda c: [sorted(x) for x in c]))
-            for choice in itertools.product(*options):
-                stars = [set(b) for b in base]
-                for contrib in choice:
-                    for i in range(len(base)):
-                        stars[i] |= contrib[i]
-                stars = tuple(tuple(sorted(s)) for s in stars)
+                    options.append(frozenset(contribs))
+            if done is not None:
+                mark = (tri, base, tuple(sorted(options, key=hash)))    # a multiset
+                if mark in done:
+                    continue
+                done.add(mark)
+            # the unions over every choice of one contribution per neighbour, built one
+            # neighbour at a time with equal partial unions merged (the same set as the
+            # unions over itertools.product of the options)
+            partial = {base}
+            for contribs in options:
+                partial = {tuple(a | b for a, b in zip(s, c)) for s in partial for c in contribs}
+            for stars in partial:
+                stars = tuple(tuple(sorted(x)) for x in stars)
                 yield Configuration(tri, stars[:3], stars[3:])
 
 
@@ -148,10 +158,11 @@ def enumerate_configurations(mode: str, warp: str = STANDARD) -> tuple[list[Conf
     with counts per class."""
     check_warp(warp)
     seen = set()
+    done: set = set()
     patches = 0
     for patch in neighbourhoods(mode):
         patches += 1
-        seen.update(_configurations_of(patch, mode, warp))
+        seen.update(_configurations_of(patch, mode, warp, done))
     configs = sorted({c.canonical() for c in seen})
     stats = {"neighbourhoods": patches, "configurations": len(configs),
              "by_kind": dict(sorted(Counter(c.kind for c in configs).items()))}
