@@ -41,9 +41,12 @@ CHECK = $(PY) certificates/check.py certificates/corner-*.json certificates/pape
 	pid=$$!; $(PY) certificates/check.py certificates/edge-*.json certificates/paper-long-edge/edge-*.json; \
 	rc=$$?; wait $$pid && exit $$rc
 
+# make prove: the prover runs one task per balance mode (both warping rules) in two
+# processes; with --check each task's certificates go to one checker process as soon as
+# the task is done, overlapping the report; its output follows the report and its worst
+# exit status is the prover's.
 prove: $(STAMP)
-	$(PY) -m prover prove
-	@$(CHECK)
+	$(PY) -m prover prove --check
 
 check: $(STAMP)
 	@$(CHECK)

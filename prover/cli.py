@@ -83,8 +83,9 @@ def build_parser() -> argparse.ArgumentParser:
     pr.add_argument("--outdir", default=str(Path(__file__).resolve().parent.parent / "certificates"))
     pr.add_argument("--quiet", action="store_true")
     pr.add_argument("--check", action="store_true",
-                    help="run certificates/check.py on every certificate as soon as it is "
-                         "written, overlapping the rest of the run")
+                    help="run certificates/check.py on each balance mode's certificates "
+                         "(one process per mode) as soon as they are written, overlapping "
+                         "the rest of the run")
     pr.add_argument("--warp", choices=("all", "standard", "paper-long-edge"), default="all",
                     help="warping rule(s) to prove: the standard one (the mesher's, which "
                          "also writes REPORT.md) and/or the paper-long-edge model variant")

@@ -163,9 +163,11 @@ CHECKER = Path(__file__).resolve().parent.parent / "certificates" / "check.py"
 
 
 class Checks:
-    """The independent checker (``certificates/check.py``, its own process per
-    certificate, at most ``jobs`` at a time), started on each certificate as soon as
-    its balance mode is written, so that it overlaps the rest of the run."""
+    """The independent checker (``certificates/check.py``), started on each task's
+    certificates as soon as the task is done, so that it overlaps the rest of the run:
+    one checker process per task (a balance mode: its enumeration and covering answers
+    are then shared across that mode's certificates, as in ``make check``), at most
+    ``jobs`` at a time."""
 
     def __init__(self, jobs: int, checker: Path = CHECKER):
         from concurrent.futures import ThreadPoolExecutor
@@ -174,22 +176,25 @@ class Checks:
         self.jobs = []
         self.start = None
 
-    def _run(self, path: Path):
+    def _run(self, paths):
         import subprocess
-        proc = subprocess.run([sys.executable, str(self.checker), str(path)],
+        proc = subprocess.run([sys.executable, str(self.checker), *map(str, paths)],
                               capture_output=True, text=True)
         return proc.returncode, proc.stdout + proc.stderr
 
     def submit(self, paths):
+        """Check ``paths`` (one task's certificates) in one checker process."""
         if self.start is None:
             self.start = time.perf_counter()
-        for path in sorted(paths, key=lambda p: -p.stat().st_size):   # largest first
-            self.jobs.append((path, self.pool.submit(self._run, path)))
+        paths = sorted(paths, key=str)
+        if paths:
+            self.jobs.append((paths, self.pool.submit(self._run, paths)))
 
     def wait(self, out) -> int:
-        """Print every checker's output (in file order); the worst exit status."""
+        """Print every checker's output (in the order of their first files); the worst
+        exit status."""
         status = 0
-        for path, job in sorted(self.jobs, key=lambda j: j[0].name):
+        for _, job in sorted(self.jobs, key=lambda j: str(j[0][0])):
             rc, text = job.result()
             out.write(text)
             status = max(status, rc)

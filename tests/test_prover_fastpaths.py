@@ -74,19 +74,22 @@ def test_lemma_verdicts_are_per_direction_and_t():
 
 def test_checks_report_the_worst_checker_status(tmp_path, capsys):
     checker = tmp_path / "fake_check.py"
-    checker.write_text("import sys\nprint('checked', sys.argv[1])\n"
-                       "sys.exit(1 if 'bad' in sys.argv[1] else 0)\n")
+    checker.write_text("import sys\nprint('checked', *sys.argv[1:])\n"
+                       "sys.exit(1 if 'bad' in ' '.join(sys.argv[1:]) else 0)\n")
     paths = []
-    for name in ("a-good.json", "b-bad.json"):
+    for name in ("a-good.json", "b-bad.json", "c-good.json"):
         (tmp_path / name).write_text("{}")
         paths.append(tmp_path / name)
     checks = Checks(2, checker)
-    checks.submit(paths)
+    checks.submit([paths[2], paths[1]])       # one process per submitted group
+    checks.submit(paths[:1])
     assert checks.wait(sys.stdout) == 1
-    out = capsys.readouterr().out
-    assert out.index("a-good") < out.index("b-bad")
+    out = capsys.readouterr().out.splitlines()
+    assert [line.count(".json") for line in out] == [1, 2]
+    assert out[0].endswith("a-good.json") and out[1].index("b-bad") < out[1].index("c-good")
     checks = Checks(1, checker)
     checks.submit(paths[:1])
+    checks.submit([paths[2]])
     assert checks.wait(sys.stdout) == 0
 
 
