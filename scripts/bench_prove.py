@@ -10,7 +10,7 @@ first tree.  Give several trees (for example an unpacked ``git archive`` of an o
 commit, run with this same interpreter) to compare them side by side; runs alternate
 between the trees so that a change in the machine's load affects them alike.
 
-Usage: python scripts/bench_prove.py [--repeats N] [TREE ...]   (default: this checkout)
+Usage: python scripts/bench_prove.py [--repeats N] [--no-check] [TREE ...]   (default: this checkout)
 """
 from __future__ import annotations
 
@@ -49,12 +49,13 @@ def cpu() -> float:
     return r.ru_utime + r.ru_stime
 
 
-def one_run(tree: Path) -> dict:
+def one_run(tree: Path, check: bool = True) -> dict:
     """Phase times (seconds) of one prove and check in ``tree``, as its ``make prove``
     does them: ``prove --check`` (the checker overlapping the run) where the tree's
-    prover has that option, else ``prove`` and then the checker."""
+    prover has that option, else ``prove`` and then the checker; without ``check``,
+    the prover and the report only."""
     env = dict(os.environ, PYTHONPATH=str(tree))
-    overlap = "--check" in (tree / "prover" / "cli.py").read_text()
+    overlap = check and "--check" in (tree / "prover" / "cli.py").read_text()
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp)
         c0, t0 = cpu(), time.perf_counter()
@@ -69,7 +70,8 @@ def one_run(tree: Path) -> dict:
         for name, value in ITEM.findall(m.group(1) if m else ""):
             phases[name] = float(value)
         phases["prove, process wall"] = prove
-        phases["check after prove (2 processes)"] = 0.0 if overlap else check_wall(tree, out)
+        phases["check after prove (2 processes)"] = (check_wall(tree, out)
+                                                     if check and not overlap else 0.0)
         phases["total wall (make prove)"] = prove + phases["check after prove (2 processes)"]
         phases["total CPU, all processes"] = cpu() - c0
         return phases
@@ -79,12 +81,14 @@ def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("trees", nargs="*", type=Path, default=[HERE])
     p.add_argument("--repeats", type=int, default=3)
+    p.add_argument("--no-check", action="store_true",
+                   help="time the prover and the report only (no checker)")
     args = p.parse_args(argv)
     trees = [t.resolve() for t in args.trees]
     runs = {t: [] for t in trees}
     for r in range(args.repeats):
         for t in trees:
-            runs[t].append(one_run(t))
+            runs[t].append(one_run(t, check=not args.no_check))
             print(f"run {r + 1}/{args.repeats} {t.name}: "
                   f"{runs[t][-1]['total wall (make prove)']:.1f} s", file=sys.stderr)
     names = []
