@@ -3,7 +3,8 @@
 Pipeline: :mod:`neighbourhood` (balanced neighbourhoods of a leaf) -> :mod:`fill`
 (templates) -> :mod:`enumeration` (configurations) -> :mod:`stencils` and :mod:`cases`
 (segment cases) -> :mod:`lemma` (endpoint lemma, sympy) -> :mod:`certify` (exact witnesses
-and angle tests, mpmath interval arctangent for the degrees) -> :mod:`search` (alpha bisection)
+and angle tests on every case at once with :mod:`batch`, mpmath interval arctangent for the
+degrees) -> :mod:`search` (alpha bisection)
 -> :mod:`certificate` (JSON) -> :mod:`report`; :mod:`upper` certifies the largest angle.
 :mod:`warping` names the warping rules modelled (the standard one, the mesher's, and the
 ``paper-long-edge`` reading of the paper); :mod:`paper_alpha` verifies symbolically why the

@@ -7,9 +7,13 @@ Steps, each of which the independent checker repeats in its own way:
    angle, found by exact comparison of cotangents;
 2. the global minimum is enclosed in degrees with the rigorous interval arctangent;
 3. a decimal bound ``theta`` just below it and a rational ``t >= tan(theta)`` are chosen;
-4. every endpoint combination of every case is re-evaluated exactly (integers, as in
-   step 1): orientation > 0 and ``cross - t dot >= 0`` at each vertex;
+4. at every endpoint combination of every case (step 1's exact products), in integers:
+   orientation > 0 and ``cross - t dot >= 0`` at each vertex;
 5. the endpoint lemma's hypothesis is checked for every case (:mod:`prover.lemma`).
+
+Steps 1, 4 and 5 run on every case at once (:mod:`prover.batch`); the one-case functions
+(:func:`exact_witnesses_plain`, :func:`exact_claims`) are the definitions they are
+tested against.
 """
 from __future__ import annotations
 

@@ -277,7 +277,7 @@ def float_peaks(E) -> np.ndarray:
             n2i = dA[:, 0] * dA[:, 0] + dA[:, 1] * dA[:, 1]
             n0, d0, m1, e1, n2 = (x.astype(float) for x in (n0i, d0i, m1i, e1i, n2i))
             best = np.minimum(best, np.minimum(n0 / d0, m1 / e1))
-            n1, d1 = (m1i - n0i - n2i).astype(float), (e1i - d0i).astype(float)
+            n1, d1 = m1 - n0 - n2, e1 - d0          # in floats: no int64 overflow
             disc = (n2 * d0) ** 2 - n2 * d1 * (n1 * d0 - n0 * d1)
             s = -n1 / (2 * n2)
             inner = (n2 != 0) & (d1 == 0) & (0 < s) & (s < 1)
