@@ -44,3 +44,22 @@ def gathered_minima(Ag, Bg, alpha: float):
     flat = ang.reshape(len(ang), -1)
     arg = flat.argmin(axis=1)
     return flat[np.arange(len(flat)), arg], arg // 3, arg % 3
+
+
+def gathered_bounds(Ag, Bg, alpha: float):
+    """``gathered_minima(Ag, Bg, alpha)[0]`` (each case's smallest signed angle, degrees)
+    with fewer operations and the same values: the same ``arctan2`` calls on the same
+    arrays; the minimum is taken in radians (per corner the smallest angle, or minus the
+    largest when inverted), and only it is converted, since rounding ``x * 180 / pi`` is
+    increasing and odd in ``x``."""
+    tris = Ag + alpha * Bg                                # (n, 8, 3, 2)
+    e0 = tris[..., 1, :] - tris[..., 0, :]
+    e1 = tris[..., 2, :] - tris[..., 1, :]
+    e2 = tris[..., 0, :] - tris[..., 2, :]
+    cross = e0[..., 0] * e1[..., 1] - e0[..., 1] * e1[..., 0]
+    size = np.abs(cross)
+    r = [np.arctan2(size, -(a * b).sum(-1)) for a, b in ((e0, e2), (e1, e0), (e2, e1))]
+    low = np.minimum(np.minimum(r[0], r[1]), r[2])
+    high = np.maximum(np.maximum(r[0], r[1]), r[2])
+    signed = np.where(cross > 0, low, -high)              # (n, 8)
+    return np.degrees(signed.min(axis=1))

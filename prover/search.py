@@ -14,7 +14,7 @@ from fractions import Fraction
 
 import numpy as np
 
-from .floats import case_minima, gather_corners, gathered_minima
+from .floats import case_minima, gather_corners, gathered_bounds
 
 SLOPE_STEP = 1e-7
 
@@ -36,7 +36,7 @@ class AlphaSearch:
         self.Ag, self.Bg = gather_corners(self.A), gather_corners(self.B)
 
     def minima(self, alpha: float):
-        return gathered_minima(self.Ag, self.Bg, alpha)[0]
+        return gathered_bounds(self.Ag, self.Bg, alpha)
 
     def step(self, alpha: float) -> Step:
         m = self.minima(alpha)

@@ -137,3 +137,16 @@ def test_lemma_check_many_is_check_per_row():
     dirs = np.array([[(1, 0), (0, 2), (0, 0)], [(3, -1), (0, 0), (2, 2)]] * 3)
     for t in (Fraction(1, 10), Fraction(-1, 10)):
         assert list(lemma.check_many(dirs, t)) == [lemma.check(d.tolist(), t) for d in dirs]
+
+
+@pytest.mark.parametrize("warp", WARPS)
+def test_search_bounds_equal_the_case_minima(warp):
+    """The bisection's per-case bounds are the same floats as ``gathered_minima``'s."""
+    from prover.floats import gathered_bounds, gathered_minima
+    from prover.pipeline import case_sets
+    from prover.search import AlphaSearch
+    s = AlphaSearch(case_sets("edge", warp)[1])
+    for a in np.linspace(0.01, 0.49, 25):
+        bounds = gathered_bounds(s.Ag, s.Bg, a)
+        assert np.array_equal(bounds, gathered_minima(s.Ag, s.Bg, a)[0])
+    assert (bounds < 0).any() and (bounds > 0).any()      # inverted cases at 0.49 too
