@@ -100,11 +100,13 @@ def _triangle_image(triangle, sym):
 
 
 def _configurations_of(patch: tuple[Square, ...], mode: str, warp: str = STANDARD,
-                       diagonal: str | None = None):
+                       diagonal: str | None = None, done: set | None = None):
     """Every configuration of the triangles of ``L`` in neighbourhood ``patch``: per
     vertex the edge stars, then (under a long-edge reading of ``warp``) the long edges.
     ``diagonal`` (``fill.D0`` or ``fill.D1``): every unsplit leaf has that diagonal
-    (default: either, independently)."""
+    (default: either, independently).  ``done``: the (triangle, leaf contribution,
+    neighbours' options) already expanded for earlier patches, whose configurations are
+    not yielded again (added to it)."""
     scope = check_warp(warp).long
     leaf = Square(*LEAF)
     known = patch + (leaf,)
@@ -137,13 +139,20 @@ def _configurations_of(patch: tuple[Square, ...], mode: str, warp: str = STANDAR
                 contribs = {contribution(q, st, tri) for st in q_states[q]}
                 contribs.discard((frozenset(),) * len(base))
                 if contribs:
-                    options.append(sorted(contribs, key=lambda c: [sorted(x) for x in c]))
-            for choice in itertools.product(*options):
-                stars = [set(b) for b in base]
-                for contrib in choice:
-                    for i in range(len(base)):
-                        stars[i] |= contrib[i]
-                stars = tuple(tuple(sorted(s)) for s in stars)
+                    options.append(frozenset(contribs))
+            if done is not None:
+                mark = (tri, base, tuple(sorted(options, key=hash)))    # a multiset
+                if mark in done:
+                    continue
+                done.add(mark)
+            # the unions over every choice of one contribution per neighbour, built one
+            # neighbour at a time with equal partial unions merged (the same set as the
+            # unions over itertools.product of the options)
+            partial = {base}
+            for contribs in options:
+                partial = {tuple(a | b for a, b in zip(s, c)) for s in partial for c in contribs}
+            for stars in partial:
+                stars = tuple(tuple(sorted(x)) for x in stars)
                 yield Configuration(tri, stars[:3], stars[3:])
 
 
@@ -156,11 +165,24 @@ def enumerate_configurations(mode: str, warp: str = STANDARD,
     if diagonal not in (None, fill.D0, fill.D1):
         raise ValueError(f"diagonal must be None, {fill.D0!r} or {fill.D1!r}, got {diagonal!r}")
     seen = set()
+    done: set = set()
     patches = 0
     for patch in neighbourhoods(mode):
         patches += 1
-        seen.update(_configurations_of(patch, mode, warp, diagonal))
+        seen.update(_configurations_of(patch, mode, warp, diagonal, done))
     configs = sorted({c.canonical() for c in seen})
     stats = {"neighbourhoods": patches, "configurations": len(configs),
              "by_kind": dict(sorted(Counter(c.kind for c in configs).items()))}
     return configs, stats
+
+
+def without_long(configs, stats) -> tuple[list[Configuration], dict]:
+    """The standard rule's enumeration from a long-edge reading's (same balance mode):
+    its configurations less their ``long`` edges.  The triangle and edge stars of a
+    configuration do not depend on the reading (a leaf's long edges at a vertex are among
+    its edges there), and the canonical image of a configuration, being the smallest
+    ``(triangle, edges, long)``, has the smallest ``(triangle, edges)``: so this is the
+    set :func:`enumerate_configurations` finds under the standard rule (tested)."""
+    out = sorted({Configuration(c.triangle, c.edges) for c in configs})
+    return out, {"neighbourhoods": stats["neighbourhoods"], "configurations": len(out),
+                 "by_kind": dict(sorted(Counter(c.kind for c in out).items()))}

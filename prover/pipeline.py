@@ -11,13 +11,13 @@ from pathlib import Path
 from . import certificate
 from .cases import CaseSet
 from .certify import certify
-from .enumeration import enumerate_configurations
+from .enumeration import enumerate_configurations, without_long
 from .neighbourhood import BALANCE_MODES
 from .progress import Progress
 from .search import AlphaSearch
 from .single_diagonal import certify_single_diagonal
 from .upper import certify_upper
-from .warping import STANDARD, WARPS, check_alpha
+from .warping import READINGS, STANDARD, WARPS, check_alpha
 
 PAPER_ALPHA = Fraction(309017, 10**6)
 POLICIES = (False, True)          # keep_all_zero
@@ -37,10 +37,21 @@ def variant_dir(outdir: Path, warp: str) -> Path:
     return outdir if warp == STANDARD else outdir / warp
 
 
-@lru_cache(maxsize=None)
+_ENUMERATED: dict = {}              # (mode, warp) -> (configs, stats)
+
+
 def enumeration(mode: str, warp: str = STANDARD):
-    """Cached ``(configs, stats)`` of :func:`enumerate_configurations`."""
-    return enumerate_configurations(mode, warp)
+    """Cached ``(configs, stats)`` of :func:`enumerate_configurations`; the standard
+    rule's is derived (:func:`prover.enumeration.without_long`) from a long-edge
+    reading's of the same mode when that one is cached already."""
+    got = _ENUMERATED.get((mode, warp))
+    if got is None:
+        other = next((v for (m, w), v in _ENUMERATED.items()
+                      if m == mode and READINGS[w].long), None)
+        got = _ENUMERATED[(mode, warp)] = (
+            without_long(*other) if warp == STANDARD and other else
+            enumerate_configurations(mode, warp))
+    return got
 
 
 @lru_cache(maxsize=None)
@@ -97,17 +108,24 @@ def prove_variant(run: Run, warp: str, mode: str, outdir: Path, quiet: bool) -> 
             if res.certified:
                 up = run.variant_uppers[(warp, mode, keep, alpha)] = certify_upper(
                     sets[keep], alpha)
-                obj = certificate.build(res, configs, sets[keep], stats, upper=up, warp=warp)
                 path = variant_dir(outdir, warp) / certificate_name(mode, keep, alpha)
-                path.write_text(certificate.dumps(obj))
+                path.write_text(certificate.render(res, configs, sets[keep], stats,
+                                                   upper=up, warp=warp))
                 run.files.append(path)
     run.phases[f"{warp}: enumeration and cases"] = t1 - t0
     run.phases[f"{warp}: bisection and certification"] = time.perf_counter() - t1
 
 
 def prove_mode(mode: str, outdir: Path, quiet: bool, warps=WARPS) -> Run:
-    """Everything for one balance mode (run in its own process)."""
+    """Everything for one balance mode under each warping rule of ``warps`` (run in its
+    own process).  A model variant is enumerated first: the standard rule's enumeration is
+    its projection (:func:`enumeration`)."""
     run = Run()
+    variants = [w for w in warps if w != STANDARD]
+    if STANDARD in warps and variants:
+        t0 = time.perf_counter()
+        enumeration(mode, variants[0])
+        run.phases["enumeration shared by the rules"] = time.perf_counter() - t0
     if STANDARD not in warps:
         for warp in warps:
             prove_variant(run, warp, mode, outdir, quiet)
@@ -138,15 +156,13 @@ def prove_mode(mode: str, outdir: Path, quiet: bool, warps=WARPS) -> Run:
                 up = run.uppers[(mode, keep, alpha)] = certify_upper(sets[keep], alpha)
                 sd = run.single_diagonals[(mode, keep, alpha)] = certify_single_diagonal(
                     configs, sets[keep], res, mode)
-                obj = certificate.build(res, configs, sets[keep], stats, upper=up,
-                                        single_diagonal=sd)
                 path = outdir / certificate_name(mode, keep, alpha)
-                path.write_text(certificate.dumps(obj))
+                path.write_text(certificate.render(res, configs, sets[keep], stats, upper=up,
+                                                   single_diagonal=sd))
                 run.files.append(path)
     run.phases["certification and writing"] = time.perf_counter() - t2
-    for warp in warps:
-        if warp != STANDARD:
-            prove_variant(run, warp, mode, outdir, quiet)
+    for warp in variants:
+        prove_variant(run, warp, mode, outdir, quiet)
     return run
 
 
@@ -154,9 +170,11 @@ CHECKER = Path(__file__).resolve().parent.parent / "certificates" / "check.py"
 
 
 class Checks:
-    """The independent checker (``certificates/check.py``, its own process per
-    certificate, at most ``jobs`` at a time), started on each certificate as soon as
-    its balance mode is written, so that it overlaps the rest of the run."""
+    """The independent checker (``certificates/check.py``), started on each task's
+    certificates as soon as the task is done, so that it overlaps the rest of the run:
+    one checker process per task (a balance mode: its enumeration and covering answers
+    are then shared across that mode's certificates, as in ``make check``), at most
+    ``jobs`` at a time."""
 
     def __init__(self, jobs: int, checker: Path = CHECKER):
         from concurrent.futures import ThreadPoolExecutor
@@ -165,22 +183,25 @@ class Checks:
         self.jobs = []
         self.start = None
 
-    def _run(self, path: Path):
+    def _run(self, paths):
         import subprocess
-        proc = subprocess.run([sys.executable, str(self.checker), str(path)],
+        proc = subprocess.run([sys.executable, str(self.checker), *map(str, paths)],
                               capture_output=True, text=True)
         return proc.returncode, proc.stdout + proc.stderr
 
     def submit(self, paths):
+        """Check ``paths`` (one task's certificates) in one checker process."""
         if self.start is None:
             self.start = time.perf_counter()
-        for path in sorted(paths, key=lambda p: -p.stat().st_size):   # largest first
-            self.jobs.append((path, self.pool.submit(self._run, path)))
+        paths = sorted(paths, key=str)
+        if paths:
+            self.jobs.append((paths, self.pool.submit(self._run, paths)))
 
     def wait(self, out) -> int:
-        """Print every checker's output (in file order); the worst exit status."""
+        """Print every checker's output (in the order of their first files); the worst
+        exit status."""
         status = 0
-        for path, job in sorted(self.jobs, key=lambda j: j[0].name):
+        for _, job in sorted(self.jobs, key=lambda j: str(j[0][0])):
             rc, text = job.result()
             out.write(text)
             status = max(status, rc)
@@ -190,8 +211,8 @@ class Checks:
 
 def prove(outdir: Path, quiet: bool = False, out=sys.stdout, jobs: int = 2,
           check: bool = False, warps=WARPS) -> Run:
-    """Both balance modes under each warping rule of ``warps`` (one task per mode and
-    rule, in parallel when ``jobs > 1``), then the report (written when the standard rule
+    """Both balance modes under each warping rule of ``warps`` (one task per mode, in
+    parallel when ``jobs > 1``; a mode's rules share its enumeration), then the report (written when the standard rule
     is among ``warps``); with ``check``, the independent checker on every certificate as
     soon as its task is done, overlapping the rest (``Run.check_status`` is its worst exit
     status)."""
@@ -202,19 +223,19 @@ def prove(outdir: Path, quiet: bool = False, out=sys.stdout, jobs: int = 2,
             old.unlink()
     checks = Checks(jobs) if check else None
     t0 = time.perf_counter()
-    tasks = [(w, m) for w in WARPS if w in warps for m in BALANCE_MODES]
+    rules = tuple(w for w in WARPS if w in warps)
     if jobs > 1:
         from concurrent.futures import ProcessPoolExecutor, as_completed
-        with ProcessPoolExecutor(max_workers=min(jobs, len(tasks))) as ex:
-            futures = [ex.submit(prove_mode, m, outdir, quiet, (w,)) for w, m in tasks]
+        with ProcessPoolExecutor(max_workers=min(jobs, len(BALANCE_MODES))) as ex:
+            futures = [ex.submit(prove_mode, m, outdir, quiet, rules) for m in BALANCE_MODES]
             for f in as_completed(futures):
                 if checks:
                     checks.submit(f.result().files)
             parts = [f.result() for f in futures]
     else:
         parts = []
-        for w, m in tasks:
-            parts.append(prove_mode(m, outdir, quiet, (w,)))
+        for m in BALANCE_MODES:
+            parts.append(prove_mode(m, outdir, quiet, rules))
             if checks:
                 checks.submit(parts[-1].files)
     run = Run()
