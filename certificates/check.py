@@ -540,15 +540,28 @@ def strings(value: list, where: str) -> list:
     return value
 
 
-def point(value, where: str) -> tuple[Fraction, Fraction]:
-    x, y = sized(value, 2, where)
-    return rational(x, where), rational(y, where)
+def point(value, where: str) -> tuple[str, str]:
+    """A point ``[x, y]`` of canonical rational strings, kept as that pair of strings: the
+    same strings recur thousands of times in a certificate, and each distinct one is read
+    as a rational once (:func:`_rational` is cached); :class:`Grid` maps the strings to
+    exact integers."""
+    if type(value) is not list or len(value) != 2:
+        raise FormatError(f"{where}: expected a list of 2")
+    x, y = value
+    if type(x) is not str or type(y) is not str or _rational(x) is None or _rational(y) is None:
+        rational(x, where), rational(y, where)      # raises the FormatError naming it
+    return x, y
+
+
+def value_of(p) -> tuple[Fraction, Fraction]:
+    """The rationals of a point of :func:`point`."""
+    return _rational(p[0]), _rational(p[1])
 
 
 @dataclass(frozen=True)
 class Vertex:
     kind: str            # "fixed", "warp" or "cut"
-    point: tuple         # P
+    point: tuple         # P (a pair of rational strings, as all points here)
     other: tuple | None  # the edge e (warp) or the point Q (cut)
     segment: tuple       # (start, end) as stated
     key: list            # [kind, x, y] or [kind, x, y, dx, dy], the strings of the id
@@ -631,10 +644,10 @@ def parse_config(obj, n: int) -> Config:
 def load(path: str):
     """Read and parse a certificate file; anything unreadable is a FormatError."""
     def no_duplicates(pairs):
-        keys = [k for k, _ in pairs]
-        if len(set(keys)) != len(keys):
+        obj = dict(pairs)
+        if len(obj) != len(pairs):
             raise FormatError("duplicate key in a JSON object")
-        return dict(pairs)
+        return obj
 
     def no_constants(name):
         raise FormatError(f"{name} is not allowed in a certificate")
@@ -705,93 +718,156 @@ def parse(cert) -> Certificate:
 
 
 class Grid:
-    """Integer coordinates: every point, edge and segment end times one common ``D``
-    (exact, and much faster than Fractions)."""
+    """Integer coordinates: every coordinate string of the certificate as its rational
+    times a common denominator, ``D`` for positions (:meth:`__call__`) and ``K`` for case
+    keys (:meth:`key`); exact, and much faster than Fractions.  Each distinct string is
+    converted once (:class:`_Scale`)."""
 
     def __init__(self, cert: Certificate):
         self.K = _points_denominator(cert)
         self.D = _lcm(self.K, cert.alpha.denominator) * cert.alpha.denominator
         # segment ends P + alpha e are multiples of 1 / D
+        self._d, self._k = _Scale(self.D), _Scale(self.K)
 
     def __call__(self, p) -> tuple[int, int]:
-        D = self.D
-        return p[0].numerator * (D // p[0].denominator), p[1].numerator * (D // p[1].denominator)
+        d = self._d
+        return d[p[0]], d[p[1]]
 
     def key(self, p) -> tuple[int, int]:
         """``p`` times ``K``, the common denominator of the points and edges alone: case
         keys on this scale do not depend on alpha, so certificates of one enumeration at
-        other alphas share them (:func:`configuration_keys`)."""
-        K = self.K
-        return p[0].numerator * (K // p[0].denominator), p[1].numerator * (K // p[1].denominator)
+        other alphas share them (:func:`configuration_cases`)."""
+        k = self._k
+        return k[p[0]], k[p[1]]
 
     def strings(self, key) -> list:
         """A key of integer vertex descriptors back as the id's lists of strings."""
         return [[d[0], *(fmt(Fraction(x, self.K)) for x in d[1:])] for d in key]
 
 
+class _Scale(dict):
+    """Rational string -> its value times ``scale``, an exact integer (computed on first
+    use); a rational that is not a multiple of ``1 / scale`` is an error, never rounded."""
+
+    def __init__(self, scale: int):
+        super().__init__()
+        self.scale = scale
+
+    def __missing__(self, s: str) -> int:
+        q = _rational(s)
+        if q is None or self.scale % q.denominator:
+            raise ValueError(f"{s!r} is not a multiple of 1/{self.scale}")
+        self[s] = value = q.numerator * (self.scale // q.denominator)
+        return value
+
+
 def _points_denominator(cert: Certificate) -> int:
-    """The least common denominator of every point, edge and case vertex."""
-    den = 1
+    """The least common denominator of every point, edge and case vertex (over the
+    distinct coordinate strings)."""
+    chain = itertools.chain.from_iterable
+    strs: set = set()
     for c in cert.configurations:
-        for p in c.triangle + tuple(e for es in c.edges + (c.long or ()) for e in es):
-            den = _lcm(den, p[0].denominator, p[1].denominator)
+        strs.update(chain(c.triangle), chain(chain(c.edges)), chain(chain(c.long or ())))
     for k in cert.cases:
         for v in k.vertices:
-            for p in (v.point, v.other or v.point):
-                den = _lcm(den, p[0].denominator, p[1].denominator)
-    return den
+            strs.update(v.point, v.other or ())
+    return _lcm(*{_rational(x).denominator for x in strs})
+
+
+@lru_cache(maxsize=None)
+def _segment_strings(kind: str, P: tuple, O, alpha: tuple) -> tuple:
+    """The segment of a vertex (:func:`expected_segment`) as canonical rational strings,
+    which are equal exactly when the rationals are; ``alpha`` as (numerator,
+    denominator)."""
+    a = Fraction(*alpha)
+    P = value_of(P)
+    if kind == "fixed":
+        ends = P, P
+    elif kind == "warp":
+        e = value_of(O)
+        ends = P, (P[0] + a * e[0], P[1] + a * e[1])
+    else:
+        Q = value_of(O)
+        d = (Q[0] - P[0], Q[1] - P[1])
+        ends = ((P[0] + a * d[0], P[1] + a * d[1]),
+                (P[0] + (1 - a) * d[0], P[1] + (1 - a) * d[1]))
+    return tuple((fmt(x), fmt(y)) for x, y in ends)
 
 
 def expected_segment(v: Vertex, alpha: Fraction) -> tuple:
-    P, O = v.point, v.other
-    if v.kind == "fixed":
-        return P, P
-    if v.kind == "warp":
-        return P, (P[0] + alpha * O[0], P[1] + alpha * O[1])
-    d = (O[0] - P[0], O[1] - P[1])
-    return ((P[0] + alpha * d[0], P[1] + alpha * d[1]),
-            (P[0] + (1 - alpha) * d[0], P[1] + (1 - alpha) * d[1]))
+    """``[P, P]`` for a fixed vertex, ``[P, P + alpha e]`` for a warp, ``[P + alpha (Q -
+    P), P + (1 - alpha)(Q - P)]`` for a cut, as strings like :attr:`Vertex.segment`."""
+    return _segment_strings(v.kind, v.point, v.other, (alpha.numerator, alpha.denominator))
 
 
 def rotations(key: tuple) -> tuple:
     return key, key[1:] + key[:1], key[2:] + key[:2]
 
 
-def index_cases(cert: Certificate, grid: Grid) -> dict:
+class CaseIndex(dict):
+    """Each rotation of each case key -> the case's position.  Also ``prefix``: each such
+    key's first two descriptors -> {its third: position}, so that the cases of a product
+    of vertex options are looked up one whole option list at a time
+    (:func:`_product_cases`); ``canonical``, the case keys by position; and ``parts``,
+    covering answers of :func:`configuration_cases` by their exact input."""
+
+    def __init__(self, keys: list):
+        super().__init__((r, n) for n, key in enumerate(keys) for r in rotations(key))
+        self.canonical = tuple(keys)
+        self.prefix: dict = {}
+        for r, n in self.items():
+            self.prefix.setdefault(r[:2], {})[r[2]] = n
+        self.parts: dict = {}
+
+
+#: Case ids by the vertex descriptors (strings) they hash: certificates at several alphas
+#: of one enumeration share their case keys.
+_CASE_IDS: dict = {}
+
+
+def index_cases(cert: Certificate, grid: Grid) -> CaseIndex:
     """Check each case's order, id and segments (claims 1, 6); map each rotation of each
     case's key to the case's position.  A key is the tuple of integer descriptors
     ``(kind, x, y[, dx, dy])``, which order exactly as the rationals do."""
-    index: dict = {}
-    for n, k in enumerate(cert.cases):
+    keys: list = []
+    seen: set = set()
+    alpha = (cert.alpha.numerator, cert.alpha.denominator)
+    for k in cert.cases:
         where = f"case {k.id}"
         key = tuple((v.kind, *grid.key(v.point), *(grid.key(v.other) if v.other else ()))
                     for v in k.vertices)
         if key != min(rotations(key)):
             raise ClaimFailed(f"{where}: vertices are not in the canonical rotation")
-        if k.id != "K" + short_hash([v.key for v in k.vertices]):
+        content = tuple((v.kind, v.point, v.other) for v in k.vertices)
+        if content not in _CASE_IDS:
+            _CASE_IDS[content] = "K" + short_hash([v.key for v in k.vertices])
+        if k.id != _CASE_IDS[content]:
             raise IdMismatch(f"{where}: id is not the hash of its vertices")
-        if key in index:
+        if key in seen:
             raise Duplicated(f"{where} appears twice")
-        index[key] = n
+        seen.add(key)
+        keys.append(key)
         for m, v in enumerate(k.vertices):
-            if v.segment != expected_segment(v, cert.alpha):
+            if v.segment != _segment_strings(v.kind, v.point, v.other, alpha):
                 raise ClaimFailed(f"{where} vertex {m} ({v.kind}): segment is not the one "
                                   f"alpha and the vertex give")
-    return {r: n for key, n in index.items() for r in rotations(key)}
+    return CaseIndex(keys)
 
 
 def check_geometry(c: Config, grid: Grid, warp: str = STANDARD) -> None:
     """A right triangle, counter-clockwise, right angle at vertex 0; at each vertex the
     edges are sorted, distinct, non-zero and include the triangle's own two edges; long
-    edges (exactly under ``paper-long-edge``) are sorted own edges."""
-    T = [grid(p) for p in c.triangle]
+    edges (exactly under ``paper-long-edge``) are sorted own edges.  (On the integer
+    scale ``K`` of case keys: a positive factor changes none of these.)"""
+    key = grid.key
+    T = [key(p) for p in c.triangle]
     u = (T[1][0] - T[0][0], T[1][1] - T[0][1])
     w = (T[2][0] - T[0][0], T[2][1] - T[0][1])
     if u[0] * w[1] - u[1] * w[0] <= 0 or u[0] * w[0] + u[1] * w[1] != 0:
         raise ClaimFailed(f"configuration {c.id}: triangle is not counter-clockwise with "
                           f"its right angle at vertex 0")
     for i, es in enumerate(c.edges):
-        es = [grid(e) for e in es]
+        es = [key(e) for e in es]
         own = [(T[j][0] - T[i][0], T[j][1] - T[i][1]) for j in range(3) if j != i]
         if es != sorted(set(es)) or (0, 0) in es or any(e not in es for e in own):
             raise ClaimFailed(f"configuration {c.id}: edges at vertex {i} are not sorted, "
@@ -800,76 +876,160 @@ def check_geometry(c: Config, grid: Grid, warp: str = STANDARD) -> None:
         raise FormatError(f"configuration {c.id}: long_edges must be given exactly under "
                           f"the {LONG_EDGE} warp rule")
     for i, ls in enumerate(c.long or ()):
-        ls = [grid(e) for e in ls]
+        ls = [key(e) for e in ls]
         own = [(T[j][0] - T[i][0], T[j][1] - T[i][1]) for j in range(3) if j != i]
         if ls != sorted(set(ls)) or any(e not in own for e in ls):
             raise ClaimFailed(f"configuration {c.id}: long edges at vertex {i} are not "
                               f"sorted, distinct edges of the triangle")
 
 
+def _towards(a: tuple, b: tuple) -> bool:
+    """The vertex descriptors ``a`` and ``b`` are warps along the edge between them, each
+    towards the other (a symmetric test)."""
+    if a[0] != "warp" or b[0] != "warp":
+        return False
+    d = (b[1] - a[1], b[2] - a[2])
+    return (a[3] * d[1] == a[4] * d[0] and a[3] * d[0] + a[4] * d[1] > 0
+            and b[3] * d[1] == b[4] * d[0] and b[3] * d[0] + b[4] * d[1] < 0)
+
+
 def warps_towards_each_other(combo) -> bool:
     """Two warped vertices of ``combo`` move along the edge between them, each towards
     the other (excluded under ``paper-long-edge``)."""
-    ws = [d for d in combo if d[0] == "warp"]
-    for a, b in itertools.combinations(ws, 2):
-        d = (b[1] - a[1], b[2] - a[2])
-        ea, eb = (a[3], a[4]), (b[3], b[4])
-        if (ea[0] * d[1] == ea[1] * d[0] and ea[0] * d[0] + ea[1] * d[1] > 0
-                and eb[0] * d[1] == eb[1] * d[0] and eb[0] * d[0] + eb[1] * d[1] < 0):
-            return True
-    return False
+    return any(_towards(a, b) for a, b in itertools.combinations(combo, 2))
 
 
-def configuration_cases(c: Config, table: dict, index: dict, grid: Grid) -> set:
-    """Positions of the cases ``c`` produces over all sign patterns (claim 1; claim 9:
-    a long edge's warp vector is twice the edge, and no two vertices warp along the edge
-    between them)."""
-    Ts = tuple(grid.key(p) for p in c.triangle)
-    Es = [[grid.key(e) for e in es] for es in c.edges]
+def warp_vectors(c: Config, grid: Grid) -> tuple:
+    """The triangle and, per vertex, its warp vectors (the edges, a long edge doubled:
+    claim 9) as integer points on the key scale ``K``."""
+    key = grid.key
+    Ts = tuple(key(p) for p in c.triangle)
+    Es = [[key(e) for e in es] for es in c.edges]
     if c.long is not None:
         for i, ls in enumerate(c.long):
-            long = {grid.key(e) for e in ls}
+            long = {key(e) for e in ls}
             Es[i] = [(2 * e[0], 2 * e[1]) if e in long else e for e in Es[i]]
-    Es = tuple(tuple(es) for es in Es)
+    return Ts, tuple(tuple(es) for es in Es)
+
+
+def configuration_cases(c: Config, table: dict, index: CaseIndex, grid: Grid) -> set:
+    """Positions of the cases ``c`` produces over the sign patterns of ``table`` (claim 1;
+    claim 9: a long edge's warp vector is twice the edge, and no two vertices warp along
+    the edge between them).
+
+    Every ``(sign pattern, case key)`` of :func:`configuration_keys` must be a case.  The
+    keys of a pattern depend only on the triangle and the warp vectors of its zero-sign
+    vertices, so the patterns are taken in groups by their zero vertices and each group's
+    answer is kept (``index.parts``) for the next configuration with the same triangle
+    and the same stars at those vertices; each group's keys are the products of vertex
+    options of :func:`_group_cases`, looked up a whole option list at a time.  When a key
+    is missing, the keys are walked one by one in their order, so the error names the
+    first missing one."""
+    Ts, Es = warp_vectors(c, grid)
     no_double = c.long is not None
-    found = set()
+    found: set = set()
+    parts = index.parts
+    for zeros, patterns in _pattern_groups(tuple(s for s in PATTERNS if s in table)):
+        part_key = (patterns, no_double, Ts, tuple(Es[i] for i in zeros))
+        part = parts.get(part_key)
+        if part is None:
+            part = parts[part_key] = _group_cases(Ts, Es, patterns, index.prefix, no_double)
+        if part is False:
+            _name_missing(c, Ts, Es, table, index, grid, no_double)
+        found |= part
+    return found
+
+
+@lru_cache(maxsize=None)
+def _pattern_groups(patterns: tuple) -> tuple:
+    """``patterns`` grouped by their zero-sign vertices: ``(zero vertices, patterns)``."""
+    groups: dict = {}
+    for signs in patterns:
+        groups.setdefault(tuple(i for i in range(3) if signs[i] == 0), []).append(signs)
+    return tuple((zeros, tuple(ps)) for zeros, ps in groups.items())
+
+
+def _vertex_options(Ts: tuple, Es: tuple, signs, refs) -> list:
+    """The descriptors each output vertex ``refs`` of the stencil can take: one for a cut
+    point or a fixed vertex, one per warp vector for a vertex of sign 0."""
+    options = []
+    for ref in refs:
+        if ref[0] == "c":
+            options.append((("cut", *Ts[ref[1]], *Ts[ref[2]]),))
+        elif signs[ref[1]] != 0:
+            options.append((("fixed", *Ts[ref[1]]),))
+        else:
+            options.append(tuple(("warp", *Ts[ref[1]], *e) for e in Es[ref[1]]))
+    return options
+
+
+def _group_cases(Ts: tuple, Es: tuple, patterns: tuple, prefix: dict, no_double: bool):
+    """The positions of every case key of ``patterns`` (a frozenset), or False when one
+    is not a case."""
+    out: set = set()
+    for signs in patterns:
+        for refs in stencil(signs, True):
+            if not _product_cases(_vertex_options(Ts, Es, signs, refs), prefix, no_double,
+                                  out):
+                return False
+    return frozenset(out)
+
+
+def _product_cases(options: list, prefix: dict, no_double: bool, out: set) -> bool:
+    """Add to ``out`` the positions of every key in the product of the three option
+    lists (with ``no_double``, less the combinations of :func:`warps_towards_each_other`);
+    False when one is not a case.  The keys are rotated so that the longest list comes
+    last (the index holds every rotation of every key); for each choice of the first two
+    descriptors, the whole last list is looked up at once in ``prefix``."""
+    r = max((2, 0, 1), key=lambda k: len(options[k]))
+    o0, o1, o2 = options[(r + 1) % 3], options[(r + 2) % 3], options[r]
+    last = frozenset(o2)
+    if no_double:
+        bad = {x: frozenset(z for z in o2 if _towards(x, z)) for x in o0 + o1}
+    for a in o0:
+        for b in o1:
+            want = last
+            if no_double:
+                if _towards(a, b):
+                    continue
+                want = last - bad[a] - bad[b]
+                if not want:
+                    continue
+            sub = prefix.get((a, b))
+            if sub is None or not sub.keys() >= want:
+                return False
+            out.update(map(sub.__getitem__, want))
+    return True
+
+
+def _name_missing(c: Config, Ts: tuple, Es: tuple, table: dict, index: CaseIndex,
+                  grid: Grid, no_double: bool):
+    """Raise CaseMissing for the first key of ``c`` (in the order of
+    :func:`configuration_keys`) that is not a case."""
     for signs, combo in configuration_keys(Ts, Es, no_double):
-        if signs not in table:
-            continue
-        n = index.get(combo)
-        if n is None:
+        if signs in table and combo not in index:
             strs = grid.strings(min(rotations(combo)))
             raise CaseMissing(f"configuration {c.id}, sign pattern "
                               f"{pattern_name(signs)}: triangle {strs} (case "
                               f"K{short_hash(strs)}) is not in the certificate")
-        found.add(n)
-    return found
+    raise RuntimeError(f"configuration {c.id}: the grouped and the direct covering disagree")
 
 
-#: Covering answers of earlier certificates, by their exact case index and sign
-#: patterns: certificates at several alphas of one enumeration share them.
+#: Covering answers of earlier certificates, by their exact case keys and sign patterns:
+#: certificates at several alphas of one enumeration share them.
 _COVERING: dict = {}
 
 
-@lru_cache(maxsize=None)
 def configuration_keys(Ts: tuple, Es: tuple, no_double: bool = False) -> tuple:
     """Every ``(sign pattern, case key)`` of the triangle ``Ts`` with the warp vectors
     ``Es`` (integer points) under the stencil, over all 27 sign patterns (the all-zero
     one kept: a certificate that drops it skips those keys); with ``no_double``, not
     those where two vertices warp along the edge between them
-    (:func:`warps_towards_each_other`).  Cached: the certificates of one enumeration,
-    at every alpha and under both all-zero policies, ask for the same keys."""
+    (:func:`warps_towards_each_other`)."""
     out = []
     for signs in PATTERNS:
         for refs in stencil(signs, True):
-            options = []
-            for ref in refs:
-                if ref[0] == "c":
-                    options.append([("cut", *Ts[ref[1]], *Ts[ref[2]])])
-                elif signs[ref[1]] != 0:
-                    options.append([("fixed", *Ts[ref[1]])])
-                else:
-                    options.append([("warp", *Ts[ref[1]], *e) for e in Es[ref[1]]])
+            options = _vertex_options(Ts, Es, signs, refs)
             out += [(signs, combo) for combo in itertools.product(*options)
                     if not (no_double and warps_towards_each_other(combo))]
     return tuple(out)
@@ -1538,11 +1698,23 @@ def witness_text(witness) -> str:
             + (f"; {states}" if states else ""))
 
 
+#: Lattice configurations of earlier certificates, by their content (strings).
+_LATTICE: dict = {}
+
+
 def lattice_configuration(c: Config):
     """A certificate configuration on the checker's lattice, canonical; None when a
     coordinate is not a multiple of ``1 / UNIT`` (then it is no configuration of ours)."""
+    content = (c.triangle, c.edges, c.long)
+    if content not in _LATTICE:
+        _LATTICE[content] = _lattice_configuration(c)
+    return _LATTICE[content]
+
+
+def _lattice_configuration(c: Config):
     scaled = []
     for p in c.triangle + tuple(e for es in c.edges + (c.long or ()) for e in es):
+        p = value_of(p)
         x, y = p[0].numerator * UNIT, p[1].numerator * UNIT
         if x % p[0].denominator or y % p[1].denominator:
             return None
@@ -1570,6 +1742,10 @@ def check_complete(listed: set, balance: str, long: bool = False) -> int:
                 f"(balance {balance}) is not in the certificate; it arises from: "
                 f"{witness_text(witness)}")
     return len(listed - enum.configurations.keys())
+
+
+#: Configuration ids by content: certificates of one enumeration share configurations.
+_CONFIG_IDS: dict = {}
 
 
 @dataclass(frozen=True)
@@ -1608,17 +1784,19 @@ def check_certificate(obj, complete: bool = True) -> Summary:
     table = {s: stencil(s, cert.keep_all_zero) for s in PATTERNS
              if cert.keep_all_zero or s != (0, 0, 0)}
     found, used, ids = [], set(), set()
-    shared = _COVERING.setdefault((tuple(sorted(index.items(), key=lambda kv: kv[1])),
-                                   tuple(sorted(table)), cert.warp), {})
+    shared = _COVERING.setdefault((index.canonical, grid.K, tuple(sorted(table)), cert.warp),
+                                  {})
     for c in cert.configurations:
-        if c.id != "C" + short_hash(c.raw):
+        content = (c.triangle, c.edges, c.long)    # the strings of c.raw, so its id's input
+        if content not in _CONFIG_IDS:
+            _CONFIG_IDS[content] = "C" + short_hash(c.raw)
+        if c.id != _CONFIG_IDS[content]:
             raise IdMismatch(f"configuration {c.id}: id is not the hash of its triangle "
                              f"and edges")
         if c.id in ids:
             raise Duplicated(f"configuration {c.id} appears twice")
         ids.add(c.id)
         check_geometry(c, grid, cert.warp)
-        content = (c.triangle, c.edges, c.long)
         if content not in shared:   # same case keys in the same order: same answer
             shared[content] = configuration_cases(c, table, index, grid)
         f = shared[content]
