@@ -163,6 +163,7 @@ error or an unreadable or malformed file.
 from __future__ import annotations
 
 import argparse
+import gc
 import hashlib
 import itertools
 import json
@@ -358,76 +359,56 @@ def angle_enclosure(cot: Fraction, digits: int = 20) -> tuple[Fraction, Fraction
 
 # ---------------------------------------------------- a tiny exact polynomial ring
 
-# A polynomial in s0, s1, s2 is a dict {(e0, e1, e2): nonzero coefficient}.
+# A polynomial in s0, s1, s2 is a dict {(e0, e1, e2): nonzero coefficient}.  Products of
+# two affine forms ``c + a0 s0 + a1 s1 + a2 s2``, given as ``(c, a0, a1, a2)``, are expanded
+# into the coefficients of the monomials ``_MONOMIALS``.
 
-def _affine(c: int, d: int, k: int) -> dict:
-    """``c + d * s_k``."""
-    p = {(0, 0, 0): c} if c else {}
-    if d:
-        p[tuple(int(i == k) for i in range(3))] = d
-    return p
+_MONOMIALS = ((0, 0, 0), (1, 0, 0), (0, 1, 0), (0, 0, 1), (2, 0, 0), (0, 2, 0), (0, 0, 2),
+              (1, 1, 0), (1, 0, 1), (0, 1, 1))
 
 
-def _accumulate(out: dict, mono, c) -> None:
-    """``out[mono] += c``, keeping no zero coefficients."""
-    v = out.get(mono, 0) + c
-    if v:
-        out[mono] = v
-    else:
-        out.pop(mono, None)
+def _times(u: tuple, v: tuple) -> tuple:
+    """The coefficients (on ``_MONOMIALS``) of the product of two affine forms."""
+    c, a0, a1, a2 = u
+    d, b0, b1, b2 = v
+    return (c * d, c * b0 + a0 * d, c * b1 + a1 * d, c * b2 + a2 * d, a0 * b0, a1 * b1,
+            a2 * b2, a0 * b1 + a1 * b0, a0 * b2 + a2 * b0, a1 * b2 + a2 * b1)
 
 
-def _add(p: dict, q: dict, sign: int = 1) -> dict:
-    out = dict(p)
-    for m, c in q.items():          # _accumulate(out, m, sign * c), inlined (hot)
-        v = out.get(m, 0) + sign * c
-        if v:
-            out[m] = v
-        else:
-            out.pop(m, None)
-    return out
-
-
-def _mul(p: dict, q: dict) -> dict:
-    out: dict = {}
-    for m, a in p.items():
-        for n, b in q.items():      # _accumulate(out, m + n, a * b), inlined (hot)
-            mn = (m[0] + n[0], m[1] + n[1], m[2] + n[2])
-            v = out.get(mn, 0) + a * b
-            if v:
-                out[mn] = v
-            else:
-                out.pop(mn, None)
-    return out
-
-
-def _scale(p: dict, a: int) -> dict:
-    return {m: a * c for m, c in p.items()} if a else {}
+def _polynomial(coefficients) -> dict:
+    return {m: c for m, c in zip(_MONOMIALS, coefficients) if c}
 
 
 def lemma_polynomials(ends, t: Fraction) -> dict:
     """The orientation ``cross(B - A, C - A)`` and the angle tests
     ``den(t) * (cross - t * dot_k)`` at vertex ``k``, for vertex ``k`` at
-    ``ends[k][0] + s_k (ends[k][1] - ends[k][0])`` (integer coordinates)."""
-    P = [(_affine(a[0], b[0] - a[0], k), _affine(a[1], b[1] - a[1], k))
-         for k, (a, b) in enumerate(ends)]
+    ``ends[k][0] + s_k (ends[k][1] - ends[k][0])`` (integer coordinates), expanded
+    exactly from the products of the affine coordinates of the edge vectors."""
+    def diff(i, j, c):
+        """Coordinate ``c`` of vertex ``i`` minus vertex ``j``, an affine form."""
+        (a, b), (p, q) = ends[i], ends[j]
+        form = [a[c] - p[c], 0, 0, 0]
+        form[1 + i] = b[c] - a[c]
+        form[1 + j] = p[c] - q[c]
+        return form
 
-    def diff(i, j):
-        return _add(P[i][0], P[j][0], -1), _add(P[i][1], P[j][1], -1)
-
-    u, v = diff(1, 0), diff(2, 0)
-    cross = _add(_mul(u[0], v[1]), _mul(u[1], v[0]), -1)
-    out = {"orientation": cross}
+    cross = [x - y for x, y in zip(_times(diff(1, 0, 0), diff(2, 0, 1)),
+                                   _times(diff(1, 0, 1), diff(2, 0, 0)))]
+    out = {"orientation": _polynomial(cross)}
+    den, num = t.denominator, t.numerator
     for a in range(3):
-        u, v = diff((a + 1) % 3, a), diff((a + 2) % 3, a)
-        dot = _add(_mul(u[0], v[0]), _mul(u[1], v[1]))
-        out[f"angle test at vertex {a}"] = _add(_scale(cross, t.denominator),
-                                                _scale(dot, t.numerator), -1)
+        b, c = (a + 1) % 3, (a + 2) % 3
+        dot = [x + y for x, y in zip(_times(diff(b, a, 0), diff(c, a, 0)),
+                                     _times(diff(b, a, 1), diff(c, a, 1)))]
+        out[f"angle test at vertex {a}"] = _polynomial(
+            den * x - num * y for x, y in zip(cross, dot))
     return out
 
 
 def lemma_violation(poly: dict) -> str | None:
     """Why ``poly`` breaks the endpoint lemma's hypothesis, or None when it holds."""
+    if all(max(mono) < 2 or (sum(mono) == 2 and c <= 0) for mono, c in poly.items()):
+        return None                 # each square alone, non-positive: the walk finds nothing
     for mono, c in sorted(poly.items()):
         if max(mono) < 2:
             continue                # affine in every parameter: nothing to check
@@ -553,6 +534,27 @@ def point(value, where: str) -> tuple[str, str]:
     return x, y
 
 
+#: Lists of points already read, as tuples of string pairs.
+_POINT_LISTS: set = set()
+
+
+def points(value, where: str) -> tuple:
+    """A list of points (:func:`point`) as a tuple of string pairs.  A list equal to one
+    read before (a list of lists of exactly those strings) is not read again."""
+    if type(value) is not list:
+        raise FormatError(f"{where}: expected a list of points")
+    if set(map(type, value)) <= {list}:
+        key = tuple(map(tuple, value))
+        try:
+            if key in _POINT_LISTS:
+                return key
+        except TypeError:           # an unhashable coordinate: read it below
+            pass
+    out = tuple(point(p, where) for p in value)
+    _POINT_LISTS.add(out)
+    return out
+
+
 def value_of(p) -> tuple[Fraction, Fraction]:
     """The rationals of a point of :func:`point`."""
     return _rational(p[0]), _rational(p[1])
@@ -595,10 +597,9 @@ def parse_vertex(obj, where: str) -> Vertex:
     if kind != "fixed" and extra is None:
         raise FormatError(f"{where}: unknown vertex kind {kind!r}")
     o_raw = field(obj, extra, list, where) if extra else []
-    seg = sized(field(obj, "segment", list, where), 2, where)
+    seg = points(sized(field(obj, "segment", list, where), 2, where), where)
     other = point(o_raw, where) if extra else None
-    return Vertex(kind, point(p_raw, where), other,
-                  (point(seg[0], where), point(seg[1], where)), [kind, *p_raw, *o_raw])
+    return Vertex(kind, point(p_raw, where), other, seg, [kind, *p_raw, *o_raw])
 
 
 def parse_case(obj, n: int) -> Case:
@@ -623,13 +624,13 @@ def parse_config(obj, n: int) -> Config:
     kind = field(obj, "kind", str, where)
     tri_raw = sized(field(obj, "triangle", list, where), 3, where)
     edges_raw = sized(field(obj, "edges", list, where), 3, where)
-    tri = tuple(point(p, where) for p in tri_raw)
+    tri = points(tri_raw, where)
     def vectors(lists):
         out = []
         for es in lists:
             if not isinstance(es, list):
                 raise FormatError(f"{where}: edges must be lists of vectors")
-            out.append(tuple(point(e, where) for e in es))
+            out.append(points(es, where))
         return tuple(out)
 
     raw = {"edges": edges_raw, "triangle": tri_raw}
@@ -929,7 +930,7 @@ def configuration_cases(c: Config, table: dict, index: CaseIndex, grid: Grid) ->
     no_double = c.long is not None
     found: set = set()
     parts = index.parts
-    for zeros, patterns in _pattern_groups(tuple(s for s in PATTERNS if s in table)):
+    for zeros, patterns in _pattern_groups(tuple(table)):
         part_key = (patterns, no_double, Ts, tuple(Es[i] for i in zeros))
         part = parts.get(part_key)
         if part is None:
@@ -942,9 +943,10 @@ def configuration_cases(c: Config, table: dict, index: CaseIndex, grid: Grid) ->
 
 @lru_cache(maxsize=None)
 def _pattern_groups(patterns: tuple) -> tuple:
-    """``patterns`` grouped by their zero-sign vertices: ``(zero vertices, patterns)``."""
+    """``patterns`` (in :data:`PATTERNS` order) grouped by their zero-sign vertices:
+    ``(zero vertices, patterns)``."""
     groups: dict = {}
-    for signs in patterns:
+    for signs in sorted(patterns, key=PATTERNS.index):
         groups.setdefault(tuple(i for i in range(3) if signs[i] == 0), []).append(signs)
     return tuple((zeros, tuple(ps)) for zeros, ps in groups.items())
 
@@ -1057,12 +1059,15 @@ def check_case(k: Case, cert: Certificate, grid: Grid) -> Fraction:
         if why:
             raise ClaimFailed(f"{where}: endpoint lemma hypothesis fails for the {name}: {why}")
     best = None
+    den, num = t.denominator, t.numerator
+    (a0, a1), (b0, b1), (c0, c1) = ends
     for corner in CORNERS:
-        cross, dots = corner_products(*(ends[m][corner[m]] for m in range(3)))
+        cross, dots = corner_products(a1 if corner[0] else a0, b1 if corner[1] else b0,
+                                      c1 if corner[2] else c0)
         if cross <= 0:
             raise ClaimFailed(f"{where}, corner {list(corner)}: not counter-clockwise")
         for m, dot in enumerate(dots):
-            if t.denominator * cross - t.numerator * dot < 0:
+            if den * cross - num * dot < 0:
                 raise ClaimFailed(f"{where}, corner {list(corner)}, vertex {m}: "
                                   f"cross - t * dot < 0, the angle is below the bound")
             if best is None or dot * best[0] > best[1] * cross:
@@ -1092,9 +1097,14 @@ def encloses(stated: tuple, cot: Fraction) -> bool:
 def check_extremes(cert: Certificate, found: list, cots: list) -> None:
     """Worst cases, limiting cases and configurations, the global enclosure (claim 5)."""
     by_id = {k.id: n for n, k in enumerate(cert.cases)}
-    order = {q: r for r, q in enumerate(sorted(set(cots)))}   # compare ranks, not Fractions
-    rank = [order[q] for q in cots]
-    worst = [max(rank[n] for n in f) for f in found]
+    # compare ranks, not Fractions; a rational in lowest terms is its (numerator,
+    # denominator), which hashes fast; sorted by the floor of 2^64 times the value, ties
+    # (if any) by the value itself
+    pairs = [(q.numerator, q.denominator) for q in cots]
+    order = {p: r for r, p in enumerate(sorted(
+        set(pairs), key=lambda p: ((p[0] << 64) // p[1], Fraction(*p))))}
+    rank = [order[p] for p in pairs]
+    worst = [max(map(rank.__getitem__, f)) for f in found]
     for c, f, w in zip(cert.configurations, found, worst):
         n = by_id.get(c.worst_case)
         if n not in f or rank[n] != w:
@@ -1147,18 +1157,13 @@ def cotangent_covers(c: Fraction, degrees: Fraction, digits: int = 40) -> bool:
     return atan_bounds(-c, digits)[1] <= (degrees - 90) * pi_bounds(digits)[0] / 180
 
 
-def _dot_cross(A, B, C) -> tuple[int, int]:
-    """``(B - A) . (C - A)`` and ``(B - A) x (C - A)`` of integer points."""
-    u = (B[0] - A[0], B[1] - A[1])
-    v = (C[0] - A[0], C[1] - A[1])
-    return u[0] * v[0] + u[1] * v[1], u[0] * v[1] - u[1] * v[0]
-
-
 def segment_quadratic(A0, A1, B, C):
     """For ``A = A0 + s (A1 - A0)``: ``dot = n0 + n1 s + n2 s^2`` and
     ``cross = d0 + d1 s`` of the angle at ``A`` (integers)."""
-    n0, d0 = _dot_cross(A0, B, C)
-    m, e = _dot_cross(A1, B, C)
+    u0, u1, v0, v1 = B[0] - A0[0], B[1] - A0[1], C[0] - A0[0], C[1] - A0[1]
+    n0, d0 = u0 * v0 + u1 * v1, u0 * v1 - u1 * v0  # (B - A0).(C - A0), (B - A0)x(C - A0)
+    u0, u1, v0, v1 = B[0] - A1[0], B[1] - A1[1], C[0] - A1[0], C[1] - A1[1]
+    m, e = u0 * v0 + u1 * v1, u0 * v1 - u1 * v0    # the same at A1
     n2 = (A1[0] - A0[0]) ** 2 + (A1[1] - A0[1]) ** 2
     return n0, m - n0 - n2, n2, d0, e - d0
 
@@ -1346,11 +1351,12 @@ def check_upper(cert: Certificate, grid: Grid) -> Upper:
     stated = set(up.limiting_cases)
     if len(stated) != len(up.limiting_cases):
         raise ClaimFailed("upper: limiting_cases lists a case twice")
+    below = up.cotangent <= above
     for cid, ends in ends_of.items():
         # with cross > 0 the test is monotone in c: passing at ``above >= c`` implies
         # passing at c (and shows every cot of the case >= above > w)
         clear = cid not in stated and not upper_test_fails(ends, above)
-        bad = None if clear and up.cotangent <= above else upper_test_fails(ends, up.cotangent)
+        bad = None if clear and below else upper_test_fails(ends, up.cotangent)
         if bad:
             raise ClaimFailed(f"upper: case {cid}, vertex {bad[0]}, other ends {list(bad[1])}: "
                               f"an angle exceeds {show(up.degrees)} deg")
@@ -1744,8 +1750,10 @@ def check_complete(listed: set, balance: str, long: bool = False) -> int:
     return len(listed - enum.configurations.keys())
 
 
-#: Configuration ids by content: certificates of one enumeration share configurations.
+#: Configuration ids by content, and the contents whose geometry passed (with the key
+#: scale and warp rule): certificates of one enumeration share configurations.
 _CONFIG_IDS: dict = {}
+_GEOMETRY: set = set()
 
 
 @dataclass(frozen=True)
@@ -1788,18 +1796,21 @@ def check_certificate(obj, complete: bool = True) -> Summary:
                                   {})
     for c in cert.configurations:
         content = (c.triangle, c.edges, c.long)    # the strings of c.raw, so its id's input
-        if content not in _CONFIG_IDS:
-            _CONFIG_IDS[content] = "C" + short_hash(c.raw)
-        if c.id != _CONFIG_IDS[content]:
+        cid = _CONFIG_IDS.get(content)
+        if cid is None:
+            cid = _CONFIG_IDS[content] = "C" + short_hash(c.raw)
+        if c.id != cid:
             raise IdMismatch(f"configuration {c.id}: id is not the hash of its triangle "
                              f"and edges")
         if c.id in ids:
             raise Duplicated(f"configuration {c.id} appears twice")
         ids.add(c.id)
-        check_geometry(c, grid, cert.warp)
-        if content not in shared:   # same case keys in the same order: same answer
-            shared[content] = configuration_cases(c, table, index, grid)
-        f = shared[content]
+        if (content, grid.K, cert.warp) not in _GEOMETRY:
+            check_geometry(c, grid, cert.warp)
+            _GEOMETRY.add((content, grid.K, cert.warp))
+        f = shared.get(content)
+        if f is None:               # same case keys in the same order: same answer
+            f = shared[content] = configuration_cases(c, table, index, grid)
         if len(f) != c.cases:
             raise CountMismatch(f"configuration {c.id}: produces {len(f)} cases, states "
                                 f"{c.cases}")
@@ -1861,25 +1872,34 @@ def main(argv=None) -> int:
         args = parser.parse_args(argv)
     except SystemExit as exc:  # argparse has printed the usage message or the help
         return 0 if exc.code in (0, None) else 2
+    # The checker builds millions of small containers and no reference cycles worth
+    # collecting; the cyclic collector would only re-scan the growing heap (measured:
+    # half of the run time of a process over four certificates).
+    collecting = gc.isenabled()
+    gc.disable()
     status = 0
     shown = set(_ENUMERATIONS)
-    for path in args.certificates:
-        try:
-            summary = check_file(path, not args.listed_only)
-        except FormatError as exc:
-            print(f"ERROR {path}: {exc}")
-            status = 2
-        except CheckError as exc:
-            print(f"FAILED {path}: {exc}")
-            status = max(status, 1)
-        except (TypeError, ValueError, KeyError, IndexError, ArithmeticError) as exc:
-            print(f"ERROR {path}: unexpected content ({type(exc).__name__}: {exc})")
-            status = 2
-        else:
-            print(report(path, summary))
-        for balance in sorted(set(_ENUMERATIONS) - shown):
-            print(enumeration_line(_ENUMERATIONS[balance]))
-            shown.add(balance)
+    try:
+        for path in args.certificates:
+            try:
+                summary = check_file(path, not args.listed_only)
+            except FormatError as exc:
+                print(f"ERROR {path}: {exc}")
+                status = 2
+            except CheckError as exc:
+                print(f"FAILED {path}: {exc}")
+                status = max(status, 1)
+            except (TypeError, ValueError, KeyError, IndexError, ArithmeticError) as exc:
+                print(f"ERROR {path}: unexpected content ({type(exc).__name__}: {exc})")
+                status = 2
+            else:
+                print(report(path, summary))
+            for balance in sorted(set(_ENUMERATIONS) - shown):
+                print(enumeration_line(_ENUMERATIONS[balance]))
+                shown.add(balance)
+    finally:
+        if collecting:
+            gc.enable()
     return status
 
 
