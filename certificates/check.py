@@ -28,6 +28,8 @@ What is checked, and why it suffices
    certificate, whose segments are recomputed from alpha; no case may be unused or
    listed twice.  So every triangle the mesher can output is a point of some case's box
    of positions ``s in [0, 1]^3`` (``s_k`` the position of vertex ``k`` on its segment).
+   (Every derived triangle is looked up; :func:`configuration_cases` only shares the
+   look-ups between configurations with the same triangle and stars, by exact input.)
 2. *Corners.*  At each of the 8 corners of that box the triangle is counter-clockwise
    (``cross > 0``) and at each vertex ``cross - t * dot >= 0`` (exact integers).
 3. *Endpoint lemma.*  The orientation ``cross`` and the three angle tests are
@@ -805,19 +807,39 @@ def rotations(key: tuple) -> tuple:
     return key, key[1:] + key[:1], key[2:] + key[:2]
 
 
+class _Numbers(dict):
+    """Vertex descriptors numbered in the order first seen (``descriptors`` lists them):
+    small integers hash and compare faster than the descriptor tuples."""
+
+    def __init__(self):
+        super().__init__()
+        self.descriptors: list = []
+
+    def __missing__(self, d: tuple) -> int:
+        self[d] = n = len(self.descriptors)
+        self.descriptors.append(d)
+        return n
+
+
+#: The numbers of every vertex descriptor seen by this process.
+DESCRIPTORS = _Numbers()
+
+
 class CaseIndex(dict):
     """Each rotation of each case key -> the case's position.  Also ``prefix``: each such
-    key's first two descriptors -> {its third: position}, so that the cases of a product
-    of vertex options are looked up one whole option list at a time
-    (:func:`_product_cases`); ``canonical``, the case keys by position; and ``parts``,
-    covering answers of :func:`configuration_cases` by their exact input."""
+    key's first two descriptors -> {its third: position}, the descriptors by their
+    numbers in :data:`DESCRIPTORS`, so that the cases of a product of vertex options are
+    looked up one whole option list at a time (:func:`_product_cases`); ``canonical``,
+    the case keys by position; and ``parts``, covering answers of
+    :func:`configuration_cases` by their exact input."""
 
     def __init__(self, keys: list):
         super().__init__((r, n) for n, key in enumerate(keys) for r in rotations(key))
         self.canonical = tuple(keys)
         self.prefix: dict = {}
         for r, n in self.items():
-            self.prefix.setdefault(r[:2], {})[r[2]] = n
+            a, b, c = map(DESCRIPTORS.__getitem__, r)
+            self.prefix.setdefault((a, b), {})[c] = n
         self.parts: dict = {}
 
 
@@ -967,32 +989,39 @@ def _vertex_options(Ts: tuple, Es: tuple, signs, refs) -> list:
 
 def _group_cases(Ts: tuple, Es: tuple, patterns: tuple, prefix: dict, no_double: bool):
     """The positions of every case key of ``patterns`` (a frozenset), or False when one
-    is not a case."""
+    is not a case (``prefix`` by descriptor numbers, as :class:`CaseIndex`'s)."""
     out: set = set()
+    exclude = _numbers_towards if no_double else None
     for signs in patterns:
         for refs in stencil(signs, True):
-            if not _product_cases(_vertex_options(Ts, Es, signs, refs), prefix, no_double,
-                                  out):
+            options = [tuple(map(DESCRIPTORS.__getitem__, o))
+                       for o in _vertex_options(Ts, Es, signs, refs)]
+            if not _product_cases(options, prefix, exclude, out):
                 return False
     return frozenset(out)
 
 
-def _product_cases(options: list, prefix: dict, no_double: bool, out: set) -> bool:
+def _numbers_towards(x: int, z: int) -> bool:
+    """:func:`_towards` of the descriptors numbered ``x`` and ``z``."""
+    return _towards(DESCRIPTORS.descriptors[x], DESCRIPTORS.descriptors[z])
+
+
+def _product_cases(options: list, prefix: dict, exclude, out: set) -> bool:
     """Add to ``out`` the positions of every key in the product of the three option
-    lists (with ``no_double``, less the combinations of :func:`warps_towards_each_other`);
-    False when one is not a case.  The keys are rotated so that the longest list comes
+    lists, less the combinations with a pair ``exclude(x, z)`` when ``exclude`` is given
+    (:func:`warps_towards_each_other`, pair by pair); False when one is not a case.  The keys are rotated so that the longest list comes
     last (the index holds every rotation of every key); for each choice of the first two
     descriptors, the whole last list is looked up at once in ``prefix``."""
     r = max((2, 0, 1), key=lambda k: len(options[k]))
     o0, o1, o2 = options[(r + 1) % 3], options[(r + 2) % 3], options[r]
     last = frozenset(o2)
-    if no_double:
-        bad = {x: frozenset(z for z in o2 if _towards(x, z)) for x in o0 + o1}
+    if exclude:
+        bad = {x: frozenset(z for z in o2 if exclude(x, z)) for x in o0 + o1}
     for a in o0:
         for b in o1:
             want = last
-            if no_double:
-                if _towards(a, b):
+            if exclude:
+                if exclude(a, b):
                     continue
                 want = last - bad[a] - bad[b]
                 if not want:
@@ -1589,10 +1618,17 @@ def canonical(config) -> tuple:
         tri = tuple((UNIT - p[1], p[0]) for p in tri)
         if tri < best:
             turns, best = k, tri
-    out = config
-    for _ in range(turns):
-        out = rotate(out)
-    return out
+    if not turns:
+        return config
+    # ``turns`` applications of :func:`rotate`, each edge turned at once, sorted once
+    turn = _VECTOR_TURNS[turns]
+    return (best, *(tuple(tuple(sorted(map(turn, es))) for es in edges)
+                    for edges in config[1:]))
+
+
+#: An edge vector turned 0, 1, 2 or 3 quarter turns counter-clockwise.
+_VECTOR_TURNS = (lambda e: e, lambda e: (-e[1], e[0]), lambda e: (-e[0], -e[1]),
+                 lambda e: (e[1], -e[0]))
 
 
 def _describe(fill) -> str:
@@ -1717,14 +1753,21 @@ def lattice_configuration(c: Config):
     return _LATTICE[content]
 
 
+@lru_cache(maxsize=None)
+def _lattice_units(s: str):
+    """A rational string times ``UNIT``, an integer, or None when it is not one."""
+    q = _rational(s)
+    x = q.numerator * UNIT
+    return None if x % q.denominator else x // q.denominator
+
+
 def _lattice_configuration(c: Config):
     scaled = []
-    for p in c.triangle + tuple(e for es in c.edges + (c.long or ()) for e in es):
-        p = value_of(p)
-        x, y = p[0].numerator * UNIT, p[1].numerator * UNIT
-        if x % p[0].denominator or y % p[1].denominator:
+    for x, y in c.triangle + tuple(e for es in c.edges + (c.long or ()) for e in es):
+        x, y = _lattice_units(x), _lattice_units(y)
+        if x is None or y is None:
             return None
-        scaled.append((x // p[0].denominator, y // p[1].denominator))
+        scaled.append((x, y))
     stars, k = [], 3
     for es in c.edges + (c.long or ()):
         stars.append(tuple(sorted(scaled[k:k + len(es)])))

@@ -18,6 +18,7 @@ import ast
 import copy
 import hashlib
 import importlib.util
+import itertools
 import json
 import math
 import random
@@ -790,3 +791,131 @@ def test_window_neighbourhoods_are_balanced_and_touch_the_leaf():
                 assert check.SMALLEST <= a[2] <= 4 * check.UNIT
                 for b in patch:
                     assert check.balance_ok(a, b, balance)
+
+
+# --------------------------------------------------- covering: grouped against direct
+#
+# ``configuration_cases`` groups the sign patterns by their zero vertices, caches each
+# group's answer by its exact input and looks the keys of a product of vertex options up
+# a whole option list at a time.  These tests hold it to the plain walk over every key
+# (``configuration_keys``), on whole committed certificates of both all-zero policies and
+# of the paper-long-edge rule, and make it name a missing case as the walk does.
+
+def _parsed_certificate(pattern: str):
+    paths = sorted((ROOT / "certificates").glob(pattern), key=lambda p: p.stat().st_size)
+    if not paths:
+        pytest.skip(f"no committed certificate {pattern}")
+    parsed = check.parse(json.loads(paths[0].read_text()))
+    grid = check.Grid(parsed)
+    table = {s: check.stencil(s, parsed.keep_all_zero) for s in check.PATTERNS
+             if parsed.keep_all_zero or s != (0, 0, 0)}
+    return parsed, grid, check.index_cases(parsed, grid), table
+
+
+def _direct_cases(c, table, index, grid) -> set:
+    """The positions of every key of ``c``, one key at a time (KeyError if missing)."""
+    Ts, Es = check.warp_vectors(c, grid)
+    return {index[combo] for signs, combo in check.configuration_keys(Ts, Es, c.long is not None)
+            if signs in table}
+
+
+@pytest.mark.parametrize("pattern", ["corner-keep-*.json", "edge-drop-*.json",
+                                     "paper-long-edge/corner-keep-*.json"])
+def test_grouped_covering_is_the_direct_walk(pattern):
+    parsed, grid, index, table = _parsed_certificate(pattern)
+    rng = random.Random(5)
+    sample = rng.sample(parsed.configurations, 400)
+    for c in sample:
+        assert check.configuration_cases(c, table, index, grid) == _direct_cases(
+            c, table, index, grid), c.id
+    assert any(c.long for c in sample) == pattern.startswith("paper-long-edge")
+
+
+@pytest.mark.parametrize("zeros", [0, 1, 2, 3])
+def test_grouped_covering_names_a_missing_case(zeros):
+    """A case removed from the index (after the full index has answered for the same
+    configuration, so its groups are cached there): the configuration fails, naming the
+    removed case and the first sign pattern producing it, as the plain walk would; for a
+    case of a pattern with 0, 1, 2 and 3 zero-sign vertices (3: the kept all-zero one)."""
+    parsed, grid, index, table = _parsed_certificate("corner-keep-*.json")
+    rng = random.Random(zeros)
+    for c in rng.sample(parsed.configurations, len(parsed.configurations)):
+        Ts, Es = check.warp_vectors(c, grid)
+        keys = [min(check.rotations(combo)) for signs, combo in
+                check.configuration_keys(Ts, Es) if signs.count(0) == zeros]
+        if keys:
+            break
+    gone = rng.choice(keys)
+    check.configuration_cases(c, table, index, grid)           # fills the full index's cache
+    smaller = check.CaseIndex([k for k in index.canonical if k != gone])
+    assert len(smaller.canonical) == len(index.canonical) - 1
+    with pytest.raises(check.CaseMissing) as info:
+        check.configuration_cases(c, table, smaller, grid)
+    strs = grid.strings(gone)
+    assert str(info.value) == (f"configuration {c.id}, sign pattern "
+                               f"{check.pattern_name(_first_signs(c, table, grid, gone))}: "
+                               f"triangle {strs} (case K{check.short_hash(strs)}) is not in "
+                               f"the certificate")
+
+
+def _first_signs(c, table, grid, gone):
+    Ts, Es = check.warp_vectors(c, grid)
+    return next(signs for signs, combo in check.configuration_keys(Ts, Es, c.long is not None)
+                if signs in table and min(check.rotations(combo)) == gone)
+
+
+def test_product_lookup_against_the_plain_product():
+    """``_product_cases`` on random option lists (warps along and across the triangle's
+    edges, cut points, fixed vertices), with and without the paper-long-edge exclusion,
+    against the plain product; and with one key of the product removed, it says so."""
+    rng = random.Random(11)
+    for trial in range(300):
+        T = [(rng.randint(-4, 4), rng.randint(-4, 4)) for _ in range(3)]
+        options = []
+        for k in range(3):
+            kind = rng.choice(["warp", "warp", "cut", "fixed"])
+            if kind == "warp":
+                vs = {(T[j][0] - T[k][0], T[j][1] - T[k][1]) for j in range(3) if j != k}
+                vs |= {(rng.randint(-2, 2), rng.randint(-2, 2)) for _ in range(rng.randint(0, 4))}
+                options.append(tuple(("warp", *T[k], *v) for v in sorted(vs)))
+            elif kind == "cut":
+                options.append((("cut", *T[k], *T[(k + 1) % 3]),))
+            else:
+                options.append((("fixed", *T[k]),))
+        no_double = trial % 2 == 1
+        combos = [cb for cb in itertools.product(*options)
+                  if not (no_double and check.warps_towards_each_other(cb))]
+        canon = sorted({min(check.rotations(cb)) for cb in combos})
+        number = {key: n for n, key in enumerate(canon)}
+        prefix: dict = {}
+        for key, n in number.items():
+            for r in check.rotations(key):
+                prefix.setdefault(r[:2], {})[r[2]] = n
+        out: set = set()
+        exclude = check._towards if no_double else None
+        assert check._product_cases(options, prefix, exclude, out)
+        assert out == set(range(len(canon)))
+        if canon:
+            gone = rng.choice(canon)
+            for r in check.rotations(gone):
+                del prefix[r[:2]][r[2]]
+            assert not check._product_cases(options, prefix, exclude, set())
+
+
+def test_scaled_coordinates_are_exact_or_refused():
+    scale = check._Scale(8)
+    assert (scale["3/4"], scale["-1/2"], scale["5"]) == (6, -4, 40)
+    with pytest.raises(ValueError):
+        scale["1/3"]                    # not a multiple of 1/8: never rounded
+    with pytest.raises(ValueError):
+        scale["2/4"]                    # not canonical
+
+
+def test_point_lists_are_read_once_but_only_as_lists():
+    good = [["0", "1/2"], ["1", "0"]]
+    assert check.points(good, "w") == (("0", "1/2"), ("1", "0"))
+    assert check.points([list(p) for p in good], "w") == (("0", "1/2"), ("1", "0"))
+    for bad in ([{"0": 1, "1/2": 2}, ["1", "0"]], [("0", "1/2"), ["1", "0"]],
+                [["0", "1/2", "1"]], [["0", ["1"]]], "01", [["0", 1]], [["2/4", "0"]]):
+        with pytest.raises(check.FormatError):
+            check.points(bad, "w")
