@@ -369,6 +369,9 @@ _MONOMIALS = ((0, 0, 0), (1, 0, 0), (0, 1, 0), (0, 0, 1), (2, 0, 0), (0, 2, 0), 
               (1, 1, 0), (1, 0, 1), (0, 1, 1))
 
 
+_QUADRATIC, _SQUARES = frozenset(_MONOMIALS), _MONOMIALS[4:7]
+
+
 def _times(u: tuple, v: tuple) -> tuple:
     """The coefficients (on ``_MONOMIALS``) of the product of two affine forms."""
     c, a0, a1, a2 = u
@@ -409,7 +412,7 @@ def lemma_polynomials(ends, t: Fraction) -> dict:
 
 def lemma_violation(poly: dict) -> str | None:
     """Why ``poly`` breaks the endpoint lemma's hypothesis, or None when it holds."""
-    if all(max(mono) < 2 or (sum(mono) == 2 and c <= 0) for mono, c in poly.items()):
+    if poly.keys() <= _QUADRATIC and all(poly.get(m, 0) <= 0 for m in _SQUARES):
         return None                 # each square alone, non-positive: the walk finds nothing
     for mono, c in sorted(poly.items()):
         if max(mono) < 2:
@@ -991,37 +994,42 @@ def _group_cases(Ts: tuple, Es: tuple, patterns: tuple, prefix: dict, no_double:
     """The positions of every case key of ``patterns`` (a frozenset), or False when one
     is not a case (``prefix`` by descriptor numbers, as :class:`CaseIndex`'s)."""
     out: set = set()
-    exclude = _numbers_towards if no_double else None
+    conflicts = _numbers_conflicts if no_double else None
     for signs in patterns:
         for refs in stencil(signs, True):
             options = [tuple(map(DESCRIPTORS.__getitem__, o))
                        for o in _vertex_options(Ts, Es, signs, refs)]
-            if not _product_cases(options, prefix, exclude, out):
+            if not _product_cases(options, prefix, conflicts, out):
                 return False
     return frozenset(out)
 
 
-def _numbers_towards(x: int, z: int) -> bool:
-    """:func:`_towards` of the descriptors numbered ``x`` and ``z``."""
-    return _towards(DESCRIPTORS.descriptors[x], DESCRIPTORS.descriptors[z])
+@lru_cache(maxsize=None)
+def _numbers_conflicts(x: int, zs: tuple) -> frozenset:
+    """The descriptors numbered in ``zs`` that :func:`_towards` pairs with the one
+    numbered ``x``."""
+    d = DESCRIPTORS.descriptors
+    return frozenset(z for z in zs if _towards(d[x], d[z]))
 
 
-def _product_cases(options: list, prefix: dict, exclude, out: set) -> bool:
+def _product_cases(options: list, prefix: dict, conflicts, out: set) -> bool:
     """Add to ``out`` the positions of every key in the product of the three option
-    lists, less the combinations with a pair ``exclude(x, z)`` when ``exclude`` is given
-    (:func:`warps_towards_each_other`, pair by pair); False when one is not a case.  The keys are rotated so that the longest list comes
+    lists, less the combinations with a pair of :func:`warps_towards_each_other` when
+    ``conflicts`` is given (``conflicts(x, zs)``: those of ``zs`` paired so with ``x``);
+    False when one is not a case.  The keys are rotated so that the longest list comes
     last (the index holds every rotation of every key); for each choice of the first two
     descriptors, the whole last list is looked up at once in ``prefix``."""
     r = max((2, 0, 1), key=lambda k: len(options[k]))
     o0, o1, o2 = options[(r + 1) % 3], options[(r + 2) % 3], options[r]
     last = frozenset(o2)
-    if exclude:
-        bad = {x: frozenset(z for z in o2 if exclude(x, z)) for x in o0 + o1}
+    if conflicts:
+        bad = {x: conflicts(x, o2) for x in o0 + o1}
     for a in o0:
+        skip = conflicts(a, o1) if conflicts else ()
         for b in o1:
             want = last
-            if exclude:
-                if exclude(a, b):
+            if conflicts:
+                if b in skip:
                     continue
                 want = last - bad[a] - bad[b]
                 if not want:

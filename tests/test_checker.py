@@ -892,14 +892,17 @@ def test_product_lookup_against_the_plain_product():
             for r in check.rotations(key):
                 prefix.setdefault(r[:2], {})[r[2]] = n
         out: set = set()
-        exclude = check._towards if no_double else None
-        assert check._product_cases(options, prefix, exclude, out)
+        conflicts = None
+        if no_double:
+            def conflicts(x, zs):
+                return frozenset(z for z in zs if check._towards(x, z))
+        assert check._product_cases(options, prefix, conflicts, out)
         assert out == set(range(len(canon)))
         if canon:
             gone = rng.choice(canon)
             for r in check.rotations(gone):
                 del prefix[r[:2]][r[2]]
-            assert not check._product_cases(options, prefix, exclude, set())
+            assert not check._product_cases(options, prefix, conflicts, set())
 
 
 def test_scaled_coordinates_are_exact_or_refused():
