@@ -28,6 +28,8 @@ What is checked, and why it suffices
    certificate, whose segments are recomputed from alpha; no case may be unused or
    listed twice.  So every triangle the mesher can output is a point of some case's box
    of positions ``s in [0, 1]^3`` (``s_k`` the position of vertex ``k`` on its segment).
+   (Every derived triangle is looked up; :func:`configuration_cases` only shares the
+   look-ups between configurations with the same triangle and stars, by exact input.)
 2. *Corners.*  At each of the 8 corners of that box the triangle is counter-clockwise
    (``cross > 0``) and at each vertex ``cross - t * dot >= 0`` (exact integers).
 3. *Endpoint lemma.*  The orientation ``cross`` and the three angle tests are
@@ -181,6 +183,7 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import gc
 import hashlib
 import itertools
 import json
@@ -376,76 +379,59 @@ def angle_enclosure(cot: Fraction, digits: int = 20) -> tuple[Fraction, Fraction
 
 # ---------------------------------------------------- a tiny exact polynomial ring
 
-# A polynomial in s0, s1, s2 is a dict {(e0, e1, e2): nonzero coefficient}.
+# A polynomial in s0, s1, s2 is a dict {(e0, e1, e2): nonzero coefficient}.  Products of
+# two affine forms ``c + a0 s0 + a1 s1 + a2 s2``, given as ``(c, a0, a1, a2)``, are expanded
+# into the coefficients of the monomials ``_MONOMIALS``.
 
-def _affine(c: int, d: int, k: int) -> dict:
-    """``c + d * s_k``."""
-    p = {(0, 0, 0): c} if c else {}
-    if d:
-        p[tuple(int(i == k) for i in range(3))] = d
-    return p
+_MONOMIALS = ((0, 0, 0), (1, 0, 0), (0, 1, 0), (0, 0, 1), (2, 0, 0), (0, 2, 0), (0, 0, 2),
+              (1, 1, 0), (1, 0, 1), (0, 1, 1))
 
 
-def _accumulate(out: dict, mono, c) -> None:
-    """``out[mono] += c``, keeping no zero coefficients."""
-    v = out.get(mono, 0) + c
-    if v:
-        out[mono] = v
-    else:
-        out.pop(mono, None)
+_QUADRATIC, _SQUARES = frozenset(_MONOMIALS), _MONOMIALS[4:7]
 
 
-def _add(p: dict, q: dict, sign: int = 1) -> dict:
-    out = dict(p)
-    for m, c in q.items():          # _accumulate(out, m, sign * c), inlined (hot)
-        v = out.get(m, 0) + sign * c
-        if v:
-            out[m] = v
-        else:
-            out.pop(m, None)
-    return out
+def _times(u: tuple, v: tuple) -> tuple:
+    """The coefficients (on ``_MONOMIALS``) of the product of two affine forms."""
+    c, a0, a1, a2 = u
+    d, b0, b1, b2 = v
+    return (c * d, c * b0 + a0 * d, c * b1 + a1 * d, c * b2 + a2 * d, a0 * b0, a1 * b1,
+            a2 * b2, a0 * b1 + a1 * b0, a0 * b2 + a2 * b0, a1 * b2 + a2 * b1)
 
 
-def _mul(p: dict, q: dict) -> dict:
-    out: dict = {}
-    for m, a in p.items():
-        for n, b in q.items():      # _accumulate(out, m + n, a * b), inlined (hot)
-            mn = (m[0] + n[0], m[1] + n[1], m[2] + n[2])
-            v = out.get(mn, 0) + a * b
-            if v:
-                out[mn] = v
-            else:
-                out.pop(mn, None)
-    return out
-
-
-def _scale(p: dict, a: int) -> dict:
-    return {m: a * c for m, c in p.items()} if a else {}
+def _polynomial(coefficients) -> dict:
+    return {m: c for m, c in zip(_MONOMIALS, coefficients) if c}
 
 
 def lemma_polynomials(ends, t: Fraction) -> dict:
     """The orientation ``cross(B - A, C - A)`` and the angle tests
     ``den(t) * (cross - t * dot_k)`` at vertex ``k``, for vertex ``k`` at
-    ``ends[k][0] + s_k (ends[k][1] - ends[k][0])`` (integer coordinates)."""
-    P = [(_affine(a[0], b[0] - a[0], k), _affine(a[1], b[1] - a[1], k))
-         for k, (a, b) in enumerate(ends)]
+    ``ends[k][0] + s_k (ends[k][1] - ends[k][0])`` (integer coordinates), expanded
+    exactly from the products of the affine coordinates of the edge vectors."""
+    def diff(i, j, c):
+        """Coordinate ``c`` of vertex ``i`` minus vertex ``j``, an affine form."""
+        (a, b), (p, q) = ends[i], ends[j]
+        form = [a[c] - p[c], 0, 0, 0]
+        form[1 + i] = b[c] - a[c]
+        form[1 + j] = p[c] - q[c]
+        return form
 
-    def diff(i, j):
-        return _add(P[i][0], P[j][0], -1), _add(P[i][1], P[j][1], -1)
-
-    u, v = diff(1, 0), diff(2, 0)
-    cross = _add(_mul(u[0], v[1]), _mul(u[1], v[0]), -1)
-    out = {"orientation": cross}
+    cross = [x - y for x, y in zip(_times(diff(1, 0, 0), diff(2, 0, 1)),
+                                   _times(diff(1, 0, 1), diff(2, 0, 0)))]
+    out = {"orientation": _polynomial(cross)}
+    den, num = t.denominator, t.numerator
     for a in range(3):
-        u, v = diff((a + 1) % 3, a), diff((a + 2) % 3, a)
-        dot = _add(_mul(u[0], v[0]), _mul(u[1], v[1]))
-        out[f"angle test at vertex {a}"] = _add(_scale(cross, t.denominator),
-                                                _scale(dot, t.numerator), -1)
+        b, c = (a + 1) % 3, (a + 2) % 3
+        dot = [x + y for x, y in zip(_times(diff(b, a, 0), diff(c, a, 0)),
+                                     _times(diff(b, a, 1), diff(c, a, 1)))]
+        out[f"angle test at vertex {a}"] = _polynomial(
+            den * x - num * y for x, y in zip(cross, dot))
     return out
 
 
 def lemma_violation(poly: dict) -> str | None:
     """Why ``poly`` breaks the endpoint lemma's hypothesis, or None when it holds."""
+    if poly.keys() <= _QUADRATIC and all(poly.get(m, 0) <= 0 for m in _SQUARES):
+        return None                 # each square alone, non-positive: the walk finds nothing
     for mono, c in sorted(poly.items()):
         if max(mono) < 2:
             continue                # affine in every parameter: nothing to check
@@ -558,15 +544,49 @@ def strings(value: list, where: str) -> list:
     return value
 
 
-def point(value, where: str) -> tuple[Fraction, Fraction]:
-    x, y = sized(value, 2, where)
-    return rational(x, where), rational(y, where)
+def point(value, where: str) -> tuple[str, str]:
+    """A point ``[x, y]`` of canonical rational strings, kept as that pair of strings: the
+    same strings recur thousands of times in a certificate, and each distinct one is read
+    as a rational once (:func:`_rational` is cached); :class:`Grid` maps the strings to
+    exact integers."""
+    if type(value) is not list or len(value) != 2:
+        raise FormatError(f"{where}: expected a list of 2")
+    x, y = value
+    if type(x) is not str or type(y) is not str or _rational(x) is None or _rational(y) is None:
+        rational(x, where), rational(y, where)      # raises the FormatError naming it
+    return x, y
+
+
+#: Lists of points already read, as tuples of string pairs.
+_POINT_LISTS: set = set()
+
+
+def points(value, where: str) -> tuple:
+    """A list of points (:func:`point`) as a tuple of string pairs.  A list equal to one
+    read before (a list of lists of exactly those strings) is not read again."""
+    if type(value) is not list:
+        raise FormatError(f"{where}: expected a list of points")
+    if set(map(type, value)) <= {list}:
+        key = tuple(map(tuple, value))
+        try:
+            if key in _POINT_LISTS:
+                return key
+        except TypeError:           # an unhashable coordinate: read it below
+            pass
+    out = tuple(point(p, where) for p in value)
+    _POINT_LISTS.add(out)
+    return out
+
+
+def value_of(p) -> tuple[Fraction, Fraction]:
+    """The rationals of a point of :func:`point`."""
+    return _rational(p[0]), _rational(p[1])
 
 
 @dataclass(frozen=True)
 class Vertex:
     kind: str            # "fixed", "warp" or "cut"
-    point: tuple         # P
+    point: tuple         # P (a pair of rational strings, as all points here)
     other: tuple | None  # the edge e (warp) or the point Q (cut)
     segment: tuple       # (start, end) as stated
     key: list            # [kind, x, y] or [kind, x, y, dx, dy], the strings of the id
@@ -600,10 +620,9 @@ def parse_vertex(obj, where: str) -> Vertex:
     if kind != "fixed" and extra is None:
         raise FormatError(f"{where}: unknown vertex kind {kind!r}")
     o_raw = field(obj, extra, list, where) if extra else []
-    seg = sized(field(obj, "segment", list, where), 2, where)
+    seg = points(sized(field(obj, "segment", list, where), 2, where), where)
     other = point(o_raw, where) if extra else None
-    return Vertex(kind, point(p_raw, where), other,
-                  (point(seg[0], where), point(seg[1], where)), [kind, *p_raw, *o_raw])
+    return Vertex(kind, point(p_raw, where), other, seg, [kind, *p_raw, *o_raw])
 
 
 def parse_case(obj, n: int) -> Case:
@@ -628,13 +647,13 @@ def parse_config(obj, n: int) -> Config:
     kind = field(obj, "kind", str, where)
     tri_raw = sized(field(obj, "triangle", list, where), 3, where)
     edges_raw = sized(field(obj, "edges", list, where), 3, where)
-    tri = tuple(point(p, where) for p in tri_raw)
+    tri = points(tri_raw, where)
     def vectors(lists):
         out = []
         for es in lists:
             if not isinstance(es, list):
                 raise FormatError(f"{where}: edges must be lists of vectors")
-            out.append(tuple(point(e, where) for e in es))
+            out.append(points(es, where))
         return tuple(out)
 
     raw = {"edges": edges_raw, "triangle": tri_raw}
@@ -649,10 +668,10 @@ def parse_config(obj, n: int) -> Config:
 def load(path: str):
     """Read and parse a certificate file; anything unreadable is a FormatError."""
     def no_duplicates(pairs):
-        keys = [k for k, _ in pairs]
-        if len(set(keys)) != len(keys):
+        obj = dict(pairs)
+        if len(obj) != len(pairs):
             raise FormatError("duplicate key in a JSON object")
-        return dict(pairs)
+        return obj
 
     def no_constants(name):
         raise FormatError(f"{name} is not allowed in a certificate")
@@ -723,93 +742,176 @@ def parse(cert) -> Certificate:
 
 
 class Grid:
-    """Integer coordinates: every point, edge and segment end times one common ``D``
-    (exact, and much faster than Fractions)."""
+    """Integer coordinates: every coordinate string of the certificate as its rational
+    times a common denominator, ``D`` for positions (:meth:`__call__`) and ``K`` for case
+    keys (:meth:`key`); exact, and much faster than Fractions.  Each distinct string is
+    converted once (:class:`_Scale`)."""
 
     def __init__(self, cert: Certificate):
         self.K = _points_denominator(cert)
         self.D = _lcm(self.K, cert.alpha.denominator) * cert.alpha.denominator
         # segment ends P + alpha e are multiples of 1 / D
+        self._d, self._k = _Scale(self.D), _Scale(self.K)
 
     def __call__(self, p) -> tuple[int, int]:
-        D = self.D
-        return p[0].numerator * (D // p[0].denominator), p[1].numerator * (D // p[1].denominator)
+        d = self._d
+        return d[p[0]], d[p[1]]
 
     def key(self, p) -> tuple[int, int]:
         """``p`` times ``K``, the common denominator of the points and edges alone: case
         keys on this scale do not depend on alpha, so certificates of one enumeration at
-        other alphas share them (:func:`configuration_keys`)."""
-        K = self.K
-        return p[0].numerator * (K // p[0].denominator), p[1].numerator * (K // p[1].denominator)
+        other alphas share them (:func:`configuration_cases`)."""
+        k = self._k
+        return k[p[0]], k[p[1]]
 
     def strings(self, key) -> list:
         """A key of integer vertex descriptors back as the id's lists of strings."""
         return [[d[0], *(fmt(Fraction(x, self.K)) for x in d[1:])] for d in key]
 
 
+class _Scale(dict):
+    """Rational string -> its value times ``scale``, an exact integer (computed on first
+    use); a rational that is not a multiple of ``1 / scale`` is an error, never rounded."""
+
+    def __init__(self, scale: int):
+        super().__init__()
+        self.scale = scale
+
+    def __missing__(self, s: str) -> int:
+        q = _rational(s)
+        if q is None or self.scale % q.denominator:
+            raise ValueError(f"{s!r} is not a multiple of 1/{self.scale}")
+        self[s] = value = q.numerator * (self.scale // q.denominator)
+        return value
+
+
 def _points_denominator(cert: Certificate) -> int:
-    """The least common denominator of every point, edge and case vertex."""
-    den = 1
+    """The least common denominator of every point, edge and case vertex (over the
+    distinct coordinate strings)."""
+    chain = itertools.chain.from_iterable
+    strs: set = set()
     for c in cert.configurations:
-        for p in c.triangle + tuple(e for es in c.edges + (c.long or ()) for e in es):
-            den = _lcm(den, p[0].denominator, p[1].denominator)
+        strs.update(chain(c.triangle), chain(chain(c.edges)), chain(chain(c.long or ())))
     for k in cert.cases:
         for v in k.vertices:
-            for p in (v.point, v.other or v.point):
-                den = _lcm(den, p[0].denominator, p[1].denominator)
-    return den
+            strs.update(v.point, v.other or ())
+    return _lcm(*{_rational(x).denominator for x in strs})
+
+
+@lru_cache(maxsize=None)
+def _segment_strings(kind: str, P: tuple, O, alpha: tuple) -> tuple:
+    """The segment of a vertex (:func:`expected_segment`) as canonical rational strings,
+    which are equal exactly when the rationals are; ``alpha`` as (numerator,
+    denominator)."""
+    a = Fraction(*alpha)
+    P = value_of(P)
+    if kind == "fixed":
+        ends = P, P
+    elif kind == "warp":
+        e = value_of(O)
+        ends = P, (P[0] + a * e[0], P[1] + a * e[1])
+    else:
+        Q = value_of(O)
+        d = (Q[0] - P[0], Q[1] - P[1])
+        ends = ((P[0] + a * d[0], P[1] + a * d[1]),
+                (P[0] + (1 - a) * d[0], P[1] + (1 - a) * d[1]))
+    return tuple((fmt(x), fmt(y)) for x, y in ends)
 
 
 def expected_segment(v: Vertex, alpha: Fraction) -> tuple:
-    P, O = v.point, v.other
-    if v.kind == "fixed":
-        return P, P
-    if v.kind == "warp":
-        return P, (P[0] + alpha * O[0], P[1] + alpha * O[1])
-    d = (O[0] - P[0], O[1] - P[1])
-    return ((P[0] + alpha * d[0], P[1] + alpha * d[1]),
-            (P[0] + (1 - alpha) * d[0], P[1] + (1 - alpha) * d[1]))
+    """``[P, P]`` for a fixed vertex, ``[P, P + alpha e]`` for a warp, ``[P + alpha (Q -
+    P), P + (1 - alpha)(Q - P)]`` for a cut, as strings like :attr:`Vertex.segment`."""
+    return _segment_strings(v.kind, v.point, v.other, (alpha.numerator, alpha.denominator))
 
 
 def rotations(key: tuple) -> tuple:
     return key, key[1:] + key[:1], key[2:] + key[:2]
 
 
-def index_cases(cert: Certificate, grid: Grid) -> dict:
+class _Numbers(dict):
+    """Vertex descriptors numbered in the order first seen (``descriptors`` lists them):
+    small integers hash and compare faster than the descriptor tuples."""
+
+    def __init__(self):
+        super().__init__()
+        self.descriptors: list = []
+
+    def __missing__(self, d: tuple) -> int:
+        self[d] = n = len(self.descriptors)
+        self.descriptors.append(d)
+        return n
+
+
+#: The numbers of every vertex descriptor seen by this process.
+DESCRIPTORS = _Numbers()
+
+
+class CaseIndex(dict):
+    """Each rotation of each case key -> the case's position.  Also ``prefix``: each such
+    key's first two descriptors -> {its third: position}, the descriptors by their
+    numbers in :data:`DESCRIPTORS`, so that the cases of a product of vertex options are
+    looked up one whole option list at a time (:func:`_product_cases`); ``canonical``,
+    the case keys by position; and ``parts``, covering answers of
+    :func:`configuration_cases` by their exact input."""
+
+    def __init__(self, keys: list):
+        super().__init__((r, n) for n, key in enumerate(keys) for r in rotations(key))
+        self.canonical = tuple(keys)
+        self.prefix: dict = {}
+        for r, n in self.items():
+            a, b, c = map(DESCRIPTORS.__getitem__, r)
+            self.prefix.setdefault((a, b), {})[c] = n
+        self.parts: dict = {}
+
+
+#: Case ids by the vertex descriptors (strings) they hash: certificates at several alphas
+#: of one enumeration share their case keys.
+_CASE_IDS: dict = {}
+
+
+def index_cases(cert: Certificate, grid: Grid) -> CaseIndex:
     """Check each case's order, id and segments (claims 1, 6); map each rotation of each
     case's key to the case's position.  A key is the tuple of integer descriptors
     ``(kind, x, y[, dx, dy])``, which order exactly as the rationals do."""
-    index: dict = {}
-    for n, k in enumerate(cert.cases):
+    keys: list = []
+    seen: set = set()
+    alpha = (cert.alpha.numerator, cert.alpha.denominator)
+    for k in cert.cases:
         where = f"case {k.id}"
         key = tuple((v.kind, *grid.key(v.point), *(grid.key(v.other) if v.other else ()))
                     for v in k.vertices)
         if key != min(rotations(key)):
             raise ClaimFailed(f"{where}: vertices are not in the canonical rotation")
-        if k.id != "K" + short_hash([v.key for v in k.vertices]):
+        content = tuple((v.kind, v.point, v.other) for v in k.vertices)
+        if content not in _CASE_IDS:
+            _CASE_IDS[content] = "K" + short_hash([v.key for v in k.vertices])
+        if k.id != _CASE_IDS[content]:
             raise IdMismatch(f"{where}: id is not the hash of its vertices")
-        if key in index:
+        if key in seen:
             raise Duplicated(f"{where} appears twice")
-        index[key] = n
+        seen.add(key)
+        keys.append(key)
         for m, v in enumerate(k.vertices):
-            if v.segment != expected_segment(v, cert.alpha):
+            if v.segment != _segment_strings(v.kind, v.point, v.other, alpha):
                 raise ClaimFailed(f"{where} vertex {m} ({v.kind}): segment is not the one "
                                   f"alpha and the vertex give")
-    return {r: n for key, n in index.items() for r in rotations(key)}
+    return CaseIndex(keys)
 
 
 def check_geometry(c: Config, grid: Grid, warp: str = STANDARD) -> None:
     """A right triangle, counter-clockwise, right angle at vertex 0; at each vertex the
     edges are sorted, distinct, non-zero and include the triangle's own two edges; long
-    edges (exactly under ``paper-long-edge``) are sorted own edges."""
-    T = [grid(p) for p in c.triangle]
+    edges (exactly under ``paper-long-edge``) are sorted own edges.  (On the integer
+    scale ``K`` of case keys: a positive factor changes none of these.)"""
+    key = grid.key
+    T = [key(p) for p in c.triangle]
     u = (T[1][0] - T[0][0], T[1][1] - T[0][1])
     w = (T[2][0] - T[0][0], T[2][1] - T[0][1])
     if u[0] * w[1] - u[1] * w[0] <= 0 or u[0] * w[0] + u[1] * w[1] != 0:
         raise ClaimFailed(f"configuration {c.id}: triangle is not counter-clockwise with "
                           f"its right angle at vertex 0")
     for i, es in enumerate(c.edges):
-        es = [grid(e) for e in es]
+        es = [key(e) for e in es]
         own = [(T[j][0] - T[i][0], T[j][1] - T[i][1]) for j in range(3) if j != i]
         if es != sorted(set(es)) or (0, 0) in es or any(e not in es for e in own):
             raise ClaimFailed(f"configuration {c.id}: edges at vertex {i} are not sorted, "
@@ -818,76 +920,173 @@ def check_geometry(c: Config, grid: Grid, warp: str = STANDARD) -> None:
         raise FormatError(f"configuration {c.id}: long_edges must be given exactly under "
                           f"the {LONG_EDGE} warp rule")
     for i, ls in enumerate(c.long or ()):
-        ls = [grid(e) for e in ls]
+        ls = [key(e) for e in ls]
         own = [(T[j][0] - T[i][0], T[j][1] - T[i][1]) for j in range(3) if j != i]
         if ls != sorted(set(ls)) or any(e not in own for e in ls):
             raise ClaimFailed(f"configuration {c.id}: long edges at vertex {i} are not "
                               f"sorted, distinct edges of the triangle")
 
 
+def _towards(a: tuple, b: tuple) -> bool:
+    """The vertex descriptors ``a`` and ``b`` are warps along the edge between them, each
+    towards the other (a symmetric test)."""
+    if a[0] != "warp" or b[0] != "warp":
+        return False
+    d = (b[1] - a[1], b[2] - a[2])
+    return (a[3] * d[1] == a[4] * d[0] and a[3] * d[0] + a[4] * d[1] > 0
+            and b[3] * d[1] == b[4] * d[0] and b[3] * d[0] + b[4] * d[1] < 0)
+
+
 def warps_towards_each_other(combo) -> bool:
     """Two warped vertices of ``combo`` move along the edge between them, each towards
     the other (excluded under ``paper-long-edge``)."""
-    ws = [d for d in combo if d[0] == "warp"]
-    for a, b in itertools.combinations(ws, 2):
-        d = (b[1] - a[1], b[2] - a[2])
-        ea, eb = (a[3], a[4]), (b[3], b[4])
-        if (ea[0] * d[1] == ea[1] * d[0] and ea[0] * d[0] + ea[1] * d[1] > 0
-                and eb[0] * d[1] == eb[1] * d[0] and eb[0] * d[0] + eb[1] * d[1] < 0):
-            return True
-    return False
+    return any(_towards(a, b) for a, b in itertools.combinations(combo, 2))
 
 
-def configuration_cases(c: Config, table: dict, index: dict, grid: Grid) -> set:
-    """Positions of the cases ``c`` produces over all sign patterns (claim 1; claim 9:
-    a long edge's warp vector is twice the edge, and no two vertices warp along the edge
-    between them)."""
-    Ts = tuple(grid.key(p) for p in c.triangle)
-    Es = [[grid.key(e) for e in es] for es in c.edges]
+def warp_vectors(c: Config, grid: Grid) -> tuple:
+    """The triangle and, per vertex, its warp vectors (the edges, a long edge doubled:
+    claim 9) as integer points on the key scale ``K``."""
+    key = grid.key
+    Ts = tuple(key(p) for p in c.triangle)
+    Es = [[key(e) for e in es] for es in c.edges]
     if c.long is not None:
         for i, ls in enumerate(c.long):
-            long = {grid.key(e) for e in ls}
+            long = {key(e) for e in ls}
             Es[i] = [(2 * e[0], 2 * e[1]) if e in long else e for e in Es[i]]
-    Es = tuple(tuple(es) for es in Es)
+    return Ts, tuple(tuple(es) for es in Es)
+
+
+def configuration_cases(c: Config, table: dict, index: CaseIndex, grid: Grid) -> set:
+    """Positions of the cases ``c`` produces over the sign patterns of ``table`` (claim 1;
+    claim 9: a long edge's warp vector is twice the edge, and no two vertices warp along
+    the edge between them).
+
+    Every ``(sign pattern, case key)`` of :func:`configuration_keys` must be a case.  The
+    keys of a pattern depend only on the triangle and the warp vectors of its zero-sign
+    vertices, so the patterns are taken in groups by their zero vertices and each group's
+    answer is kept (``index.parts``) for the next configuration with the same triangle
+    and the same stars at those vertices; each group's keys are the products of vertex
+    options of :func:`_group_cases`, looked up a whole option list at a time.  When a key
+    is missing, the keys are walked one by one in their order, so the error names the
+    first missing one."""
+    Ts, Es = warp_vectors(c, grid)
     no_double = c.long is not None
-    found = set()
+    found: set = set()
+    parts = index.parts
+    for zeros, patterns in _pattern_groups(tuple(table)):
+        part_key = (patterns, no_double, Ts, tuple(Es[i] for i in zeros))
+        part = parts.get(part_key)
+        if part is None:
+            part = parts[part_key] = _group_cases(Ts, Es, patterns, index.prefix, no_double)
+        if part is False:
+            _name_missing(c, Ts, Es, table, index, grid, no_double)
+        found |= part
+    return found
+
+
+@lru_cache(maxsize=None)
+def _pattern_groups(patterns: tuple) -> tuple:
+    """``patterns`` (in :data:`PATTERNS` order) grouped by their zero-sign vertices:
+    ``(zero vertices, patterns)``."""
+    groups: dict = {}
+    for signs in sorted(patterns, key=PATTERNS.index):
+        groups.setdefault(tuple(i for i in range(3) if signs[i] == 0), []).append(signs)
+    return tuple((zeros, tuple(ps)) for zeros, ps in groups.items())
+
+
+def _vertex_options(Ts: tuple, Es: tuple, signs, refs) -> list:
+    """The descriptors each output vertex ``refs`` of the stencil can take: one for a cut
+    point or a fixed vertex, one per warp vector for a vertex of sign 0."""
+    options = []
+    for ref in refs:
+        if ref[0] == "c":
+            options.append((("cut", *Ts[ref[1]], *Ts[ref[2]]),))
+        elif signs[ref[1]] != 0:
+            options.append((("fixed", *Ts[ref[1]]),))
+        else:
+            options.append(tuple(("warp", *Ts[ref[1]], *e) for e in Es[ref[1]]))
+    return options
+
+
+def _group_cases(Ts: tuple, Es: tuple, patterns: tuple, prefix: dict, no_double: bool):
+    """The positions of every case key of ``patterns`` (a frozenset), or False when one
+    is not a case (``prefix`` by descriptor numbers, as :class:`CaseIndex`'s)."""
+    out: set = set()
+    conflicts = _numbers_conflicts if no_double else None
+    for signs in patterns:
+        for refs in stencil(signs, True):
+            options = [tuple(map(DESCRIPTORS.__getitem__, o))
+                       for o in _vertex_options(Ts, Es, signs, refs)]
+            if not _product_cases(options, prefix, conflicts, out):
+                return False
+    return frozenset(out)
+
+
+@lru_cache(maxsize=None)
+def _numbers_conflicts(x: int, zs: tuple) -> frozenset:
+    """The descriptors numbered in ``zs`` that :func:`_towards` pairs with the one
+    numbered ``x``."""
+    d = DESCRIPTORS.descriptors
+    return frozenset(z for z in zs if _towards(d[x], d[z]))
+
+
+def _product_cases(options: list, prefix: dict, conflicts, out: set) -> bool:
+    """Add to ``out`` the positions of every key in the product of the three option
+    lists, less the combinations with a pair of :func:`warps_towards_each_other` when
+    ``conflicts`` is given (``conflicts(x, zs)``: those of ``zs`` paired so with ``x``);
+    False when one is not a case.  The keys are rotated so that the longest list comes
+    last (the index holds every rotation of every key); for each choice of the first two
+    descriptors, the whole last list is looked up at once in ``prefix``."""
+    r = max((2, 0, 1), key=lambda k: len(options[k]))
+    o0, o1, o2 = options[(r + 1) % 3], options[(r + 2) % 3], options[r]
+    last = frozenset(o2)
+    if conflicts:
+        bad = {x: conflicts(x, o2) for x in o0 + o1}
+    for a in o0:
+        skip = conflicts(a, o1) if conflicts else ()
+        for b in o1:
+            want = last
+            if conflicts:
+                if b in skip:
+                    continue
+                want = last - bad[a] - bad[b]
+                if not want:
+                    continue
+            sub = prefix.get((a, b))
+            if sub is None or not sub.keys() >= want:
+                return False
+            out.update(map(sub.__getitem__, want))
+    return True
+
+
+def _name_missing(c: Config, Ts: tuple, Es: tuple, table: dict, index: CaseIndex,
+                  grid: Grid, no_double: bool):
+    """Raise CaseMissing for the first key of ``c`` (in the order of
+    :func:`configuration_keys`) that is not a case."""
     for signs, combo in configuration_keys(Ts, Es, no_double):
-        if signs not in table:
-            continue
-        n = index.get(combo)
-        if n is None:
+        if signs in table and combo not in index:
             strs = grid.strings(min(rotations(combo)))
             raise CaseMissing(f"configuration {c.id}, sign pattern "
                               f"{pattern_name(signs)}: triangle {strs} (case "
                               f"K{short_hash(strs)}) is not in the certificate")
-        found.add(n)
-    return found
+    raise RuntimeError(f"configuration {c.id}: the grouped and the direct covering disagree")
 
 
-#: Covering answers of earlier certificates, by their exact case index and sign
-#: patterns: certificates at several alphas of one enumeration share them.
+#: Covering answers of earlier certificates, by their exact case keys and sign patterns:
+#: certificates at several alphas of one enumeration share them.
 _COVERING: dict = {}
 
 
-@lru_cache(maxsize=None)
 def configuration_keys(Ts: tuple, Es: tuple, no_double: bool = False) -> tuple:
     """Every ``(sign pattern, case key)`` of the triangle ``Ts`` with the warp vectors
     ``Es`` (integer points) under the stencil, over all 27 sign patterns (the all-zero
     one kept: a certificate that drops it skips those keys); with ``no_double``, not
     those where two vertices warp along the edge between them
-    (:func:`warps_towards_each_other`).  Cached: the certificates of one enumeration,
-    at every alpha and under both all-zero policies, ask for the same keys."""
+    (:func:`warps_towards_each_other`)."""
     out = []
     for signs in PATTERNS:
         for refs in stencil(signs, True):
-            options = []
-            for ref in refs:
-                if ref[0] == "c":
-                    options.append([("cut", *Ts[ref[1]], *Ts[ref[2]])])
-                elif signs[ref[1]] != 0:
-                    options.append([("fixed", *Ts[ref[1]])])
-                else:
-                    options.append([("warp", *Ts[ref[1]], *e) for e in Es[ref[1]]])
+            options = _vertex_options(Ts, Es, signs, refs)
             out += [(signs, combo) for combo in itertools.product(*options)
                     if not (no_double and warps_towards_each_other(combo))]
     return tuple(out)
@@ -915,12 +1114,15 @@ def check_case(k: Case, cert: Certificate, grid: Grid) -> Fraction:
         if why:
             raise ClaimFailed(f"{where}: endpoint lemma hypothesis fails for the {name}: {why}")
     best = None
+    den, num = t.denominator, t.numerator
+    (a0, a1), (b0, b1), (c0, c1) = ends
     for corner in CORNERS:
-        cross, dots = corner_products(*(ends[m][corner[m]] for m in range(3)))
+        cross, dots = corner_products(a1 if corner[0] else a0, b1 if corner[1] else b0,
+                                      c1 if corner[2] else c0)
         if cross <= 0:
             raise ClaimFailed(f"{where}, corner {list(corner)}: not counter-clockwise")
         for m, dot in enumerate(dots):
-            if t.denominator * cross - t.numerator * dot < 0:
+            if den * cross - num * dot < 0:
                 raise ClaimFailed(f"{where}, corner {list(corner)}, vertex {m}: "
                                   f"cross - t * dot < 0, the angle is below the bound")
             if best is None or dot * best[0] > best[1] * cross:
@@ -950,9 +1152,14 @@ def encloses(stated: tuple, cot: Fraction) -> bool:
 def check_extremes(cert: Certificate, found: list, cots: list) -> None:
     """Worst cases, limiting cases and configurations, the global enclosure (claim 5)."""
     by_id = {k.id: n for n, k in enumerate(cert.cases)}
-    order = {q: r for r, q in enumerate(sorted(set(cots)))}   # compare ranks, not Fractions
-    rank = [order[q] for q in cots]
-    worst = [max(rank[n] for n in f) for f in found]
+    # compare ranks, not Fractions; a rational in lowest terms is its (numerator,
+    # denominator), which hashes fast; sorted by the floor of 2^64 times the value, ties
+    # (if any) by the value itself
+    pairs = [(q.numerator, q.denominator) for q in cots]
+    order = {p: r for r, p in enumerate(sorted(
+        set(pairs), key=lambda p: ((p[0] << 64) // p[1], Fraction(*p))))}
+    rank = [order[p] for p in pairs]
+    worst = [max(map(rank.__getitem__, f)) for f in found]
     for c, f, w in zip(cert.configurations, found, worst):
         n = by_id.get(c.worst_case)
         if n not in f or rank[n] != w:
@@ -1005,18 +1212,13 @@ def cotangent_covers(c: Fraction, degrees: Fraction, digits: int = 40) -> bool:
     return atan_bounds(-c, digits)[1] <= (degrees - 90) * pi_bounds(digits)[0] / 180
 
 
-def _dot_cross(A, B, C) -> tuple[int, int]:
-    """``(B - A) . (C - A)`` and ``(B - A) x (C - A)`` of integer points."""
-    u = (B[0] - A[0], B[1] - A[1])
-    v = (C[0] - A[0], C[1] - A[1])
-    return u[0] * v[0] + u[1] * v[1], u[0] * v[1] - u[1] * v[0]
-
-
 def segment_quadratic(A0, A1, B, C):
     """For ``A = A0 + s (A1 - A0)``: ``dot = n0 + n1 s + n2 s^2`` and
     ``cross = d0 + d1 s`` of the angle at ``A`` (integers)."""
-    n0, d0 = _dot_cross(A0, B, C)
-    m, e = _dot_cross(A1, B, C)
+    u0, u1, v0, v1 = B[0] - A0[0], B[1] - A0[1], C[0] - A0[0], C[1] - A0[1]
+    n0, d0 = u0 * v0 + u1 * v1, u0 * v1 - u1 * v0  # (B - A0).(C - A0), (B - A0)x(C - A0)
+    u0, u1, v0, v1 = B[0] - A1[0], B[1] - A1[1], C[0] - A1[0], C[1] - A1[1]
+    m, e = u0 * v0 + u1 * v1, u0 * v1 - u1 * v0    # the same at A1
     n2 = (A1[0] - A0[0]) ** 2 + (A1[1] - A0[1]) ** 2
     return n0, m - n0 - n2, n2, d0, e - d0
 
@@ -1204,11 +1406,12 @@ def check_upper(cert: Certificate, grid: Grid) -> Upper:
     stated = set(up.limiting_cases)
     if len(stated) != len(up.limiting_cases):
         raise ClaimFailed("upper: limiting_cases lists a case twice")
+    below = up.cotangent <= above
     for cid, ends in ends_of.items():
         # with cross > 0 the test is monotone in c: passing at ``above >= c`` implies
         # passing at c (and shows every cot of the case >= above > w)
         clear = cid not in stated and not upper_test_fails(ends, above)
-        bad = None if clear and up.cotangent <= above else upper_test_fails(ends, up.cotangent)
+        bad = None if clear and below else upper_test_fails(ends, up.cotangent)
         if bad:
             raise ClaimFailed(f"upper: case {cid}, vertex {bad[0]}, other ends {list(bad[1])}: "
                               f"an angle exceeds {show(up.degrees)} deg")
@@ -1442,10 +1645,17 @@ def canonical(config) -> tuple:
         tri = tuple((UNIT - p[1], p[0]) for p in tri)
         if tri < best:
             turns, best = k, tri
-    out = config
-    for _ in range(turns):
-        out = rotate(out)
-    return out
+    if not turns:
+        return config
+    # ``turns`` applications of :func:`rotate`, each edge turned at once, sorted once
+    turn = _VECTOR_TURNS[turns]
+    return (best, *(tuple(tuple(sorted(map(turn, es))) for es in edges)
+                    for edges in config[1:]))
+
+
+#: An edge vector turned 0, 1, 2 or 3 quarter turns counter-clockwise.
+_VECTOR_TURNS = (lambda e: e, lambda e: (-e[1], e[0]), lambda e: (-e[0], -e[1]),
+                 lambda e: (e[1], -e[0]))
 
 
 def _describe(fill) -> str:
@@ -1559,15 +1769,34 @@ def witness_text(witness) -> str:
             + (f"; {states}" if states else ""))
 
 
+#: Lattice configurations of earlier certificates, by their content (strings).
+_LATTICE: dict = {}
+
+
 def lattice_configuration(c: Config):
     """A certificate configuration on the checker's lattice, canonical; None when a
     coordinate is not a multiple of ``1 / UNIT`` (then it is no configuration of ours)."""
+    content = (c.triangle, c.edges, c.long)
+    if content not in _LATTICE:
+        _LATTICE[content] = _lattice_configuration(c)
+    return _LATTICE[content]
+
+
+@lru_cache(maxsize=None)
+def _lattice_units(s: str):
+    """A rational string times ``UNIT``, an integer, or None when it is not one."""
+    q = _rational(s)
+    x = q.numerator * UNIT
+    return None if x % q.denominator else x // q.denominator
+
+
+def _lattice_configuration(c: Config):
     scaled = []
-    for p in c.triangle + tuple(e for es in c.edges + (c.long or ()) for e in es):
-        x, y = p[0].numerator * UNIT, p[1].numerator * UNIT
-        if x % p[0].denominator or y % p[1].denominator:
+    for x, y in c.triangle + tuple(e for es in c.edges + (c.long or ()) for e in es):
+        x, y = _lattice_units(x), _lattice_units(y)
+        if x is None or y is None:
             return None
-        scaled.append((x // p[0].denominator, y // p[1].denominator))
+        scaled.append((x, y))
     stars, k = [], 3
     for es in c.edges + (c.long or ()):
         stars.append(tuple(sorted(scaled[k:k + len(es)])))
@@ -1691,6 +1920,12 @@ def check_single_diagonal(cert: Certificate, grid: Grid, found: list, cots: list
     return SingleDiagonal(up, len(chosen), len(used), mins, derived, extra)
 
 
+#: Configuration ids by content, and the contents whose geometry passed (with the key
+#: scale and warp rule): certificates of one enumeration share configurations.
+_CONFIG_IDS: dict = {}
+_GEOMETRY: set = set()
+
+
 @dataclass(frozen=True)
 class Summary:
     sha256: str
@@ -1728,20 +1963,25 @@ def check_certificate(obj, complete: bool = True) -> Summary:
     table = {s: stencil(s, cert.keep_all_zero) for s in PATTERNS
              if cert.keep_all_zero or s != (0, 0, 0)}
     found, used, ids = [], set(), set()
-    shared = _COVERING.setdefault((tuple(sorted(index.items(), key=lambda kv: kv[1])),
-                                   tuple(sorted(table)), cert.warp), {})
+    shared = _COVERING.setdefault((index.canonical, grid.K, tuple(sorted(table)), cert.warp),
+                                  {})
     for c in cert.configurations:
-        if c.id != "C" + short_hash(c.raw):
+        content = (c.triangle, c.edges, c.long)    # the strings of c.raw, so its id's input
+        cid = _CONFIG_IDS.get(content)
+        if cid is None:
+            cid = _CONFIG_IDS[content] = "C" + short_hash(c.raw)
+        if c.id != cid:
             raise IdMismatch(f"configuration {c.id}: id is not the hash of its triangle "
                              f"and edges")
         if c.id in ids:
             raise Duplicated(f"configuration {c.id} appears twice")
         ids.add(c.id)
-        check_geometry(c, grid, cert.warp)
-        content = (c.triangle, c.edges, c.long)
-        if content not in shared:   # same case keys in the same order: same answer
-            shared[content] = configuration_cases(c, table, index, grid)
-        f = shared[content]
+        if (content, grid.K, cert.warp) not in _GEOMETRY:
+            check_geometry(c, grid, cert.warp)
+            _GEOMETRY.add((content, grid.K, cert.warp))
+        f = shared.get(content)
+        if f is None:               # same case keys in the same order: same answer
+            f = shared[content] = configuration_cases(c, table, index, grid)
         if len(f) != c.cases:
             raise CountMismatch(f"configuration {c.id}: produces {len(f)} cases, states "
                                 f"{c.cases}")
@@ -1819,25 +2059,34 @@ def main(argv=None) -> int:
         args = parser.parse_args(argv)
     except SystemExit as exc:  # argparse has printed the usage message or the help
         return 0 if exc.code in (0, None) else 2
+    # The checker builds millions of small containers and no reference cycles worth
+    # collecting; the cyclic collector would only re-scan the growing heap (measured:
+    # half of the run time of a process over four certificates).
+    collecting = gc.isenabled()
+    gc.disable()
     status = 0
     shown = set(_ENUMERATIONS)
-    for path in args.certificates:
-        try:
-            summary = check_file(path, not args.listed_only)
-        except FormatError as exc:
-            print(f"ERROR {path}: {exc}")
-            status = 2
-        except CheckError as exc:
-            print(f"FAILED {path}: {exc}")
-            status = max(status, 1)
-        except (TypeError, ValueError, KeyError, IndexError, ArithmeticError) as exc:
-            print(f"ERROR {path}: unexpected content ({type(exc).__name__}: {exc})")
-            status = 2
-        else:
-            print(report(path, summary))
-        for balance in sorted(set(_ENUMERATIONS) - shown):
-            print(enumeration_line(_ENUMERATIONS[balance]))
-            shown.add(balance)
+    try:
+        for path in args.certificates:
+            try:
+                summary = check_file(path, not args.listed_only)
+            except FormatError as exc:
+                print(f"ERROR {path}: {exc}")
+                status = 2
+            except CheckError as exc:
+                print(f"FAILED {path}: {exc}")
+                status = max(status, 1)
+            except (TypeError, ValueError, KeyError, IndexError, ArithmeticError) as exc:
+                print(f"ERROR {path}: unexpected content ({type(exc).__name__}: {exc})")
+                status = 2
+            else:
+                print(report(path, summary))
+            for balance in sorted(set(_ENUMERATIONS) - shown):
+                print(enumeration_line(_ENUMERATIONS[balance]))
+                shown.add(balance)
+    finally:
+        if collecting:
+            gc.enable()
     return status
 
 
