@@ -8,11 +8,13 @@ TSTAMP := $(VENV)/.installed-test
 BSTAMP := $(VENV)/.installed-bench
 FUZZ_EXAMPLES ?= 20000
 
-.PHONY: help prove check coq coq-install test fuzz bench bench-prove figures clean
+.PHONY: help prove prove-all check check-all coq coq-install test fuzz bench bench-prove figures clean
 
 help:
-	@echo "make prove    regenerate the certificates and REPORT.md, then check them"
-	@echo "make check    re-verify the committed certificates with the exact checker"
+	@echo "make prove    regenerate the 8 certificates of the mesher's rule and REPORT.md, then check them"
+	@echo "make prove-all  the same, and the 4 certificates of the paper-long-edge model variant"
+	@echo "make check    re-verify the 8 committed certificates of the mesher's rule with the exact checker"
+	@echo "make check-all  the same, and the 4 of the paper-long-edge model variant"
 	@echo "make coq      re-check the certificates in Coq (installs coq + libcoq-interval if missing)"
 	@echo "make test     run the test suite (installs the test extras)"
 	@echo "make fuzz     long Hypothesis run (FUZZ_EXAMPLES=$(FUZZ_EXAMPLES))"
@@ -35,21 +37,30 @@ $(BSTAMP): $(STAMP)
 	@touch $@
 
 # The checker runs as two processes, one per balance mode, each checking all of its mode's
-# certificates (certificates/paper-long-edge/ holds the paper-long-edge model variant's):
-# its enumeration and covering answers are then shared across alphas.
-CHECK = $(PY) certificates/check.py certificates/corner-*.json certificates/paper-long-edge/corner-*.json & \
-	pid=$$!; $(PY) certificates/check.py certificates/edge-*.json certificates/paper-long-edge/edge-*.json; \
+# certificates: its enumeration and covering answers are then shared across alphas.
+# $(1): the certificates of a mode beyond the standard ones (check-all: the
+# paper-long-edge model variant's, in certificates/paper-long-edge/).
+CHECK = $(PY) certificates/check.py certificates/corner-*.json $(1) & \
+	pid=$$!; $(PY) certificates/check.py certificates/edge-*.json $(2); \
 	rc=$$?; wait $$pid && exit $$rc
 
-# make prove: the prover runs one task per balance mode (both warping rules) in two
+# make prove: the standard rule (the mesher's), one task per balance mode in two
 # processes; with --check each task's certificates go to one checker process as soon as
 # the task is done, overlapping the report; its output follows the report and its worst
-# exit status is the prover's.
+# exit status is the prover's.  The report's section on the paper-long-edge variant is
+# read from that variant's committed summary (certificates/paper-long-edge/summary.json,
+# bound to its certificates by their SHA-256); make prove-all regenerates it too.
 prove: $(STAMP)
-	$(PY) -m prover prove --check
+	$(PY) -m prover prove --check --warp standard
+
+prove-all: $(STAMP)
+	$(PY) -m prover prove --check --warp all
 
 check: $(STAMP)
-	@$(CHECK)
+	@$(call CHECK,,)
+
+check-all: $(STAMP)
+	@$(call CHECK,certificates/paper-long-edge/corner-*.json,certificates/paper-long-edge/edge-*.json)
 
 # Coq 8.16 and the Interval library from Debian, when coqc or Interval is missing (root).
 COQ_READY = command -v coqc >/dev/null 2>&1 && [ -d "$$(coqc -where)/user-contrib/Interval" ]

@@ -100,19 +100,25 @@ def _triangle_image(triangle, sym):
 
 
 def _configurations_of(patch: tuple[Square, ...], mode: str, warp: str = STANDARD,
-                       diagonal: str | None = None, done: set | None = None):
+                       diagonal: str | None = None, done: set | None = None,
+                       memo: dict | None = None):
     """Every configuration of the triangles of ``L`` in neighbourhood ``patch``: per
     vertex the edge stars, then (under a long-edge reading of ``warp``) the long edges.
     ``diagonal`` (``fill.D0`` or ``fill.D1``): every unsplit leaf has that diagonal
     (default: either, independently).  ``done``: the (triangle, leaf contribution,
     neighbours' options) already expanded for earlier patches, whose configurations are
-    not yielded again (added to it)."""
+    not yielded again (added to it).  ``memo``: the leaves' states and edges of this
+    patch, shared by calls for the same patch and rule under other diagonals."""
     scope = check_warp(warp).long
     leaf = Square(*LEAF)
     known = patch + (leaf,)
     allowed = fill.STATES if diagonal is None else (fill.SPLIT, diagonal)
-    q_states = {q: tuple(s for s in fill.states(q, known) if s in allowed) for q in patch}
-    edges = {}          # (q, state, v) -> edges_at, shared by every triangle of L
+    memo = {} if memo is None else memo
+    states = memo.get("states")
+    if states is None:
+        states = memo["states"] = {q: tuple(fill.states(q, known)) for q in known}
+    q_states = {q: tuple(s for s in states[q] if s in allowed) for q in patch}
+    edges = memo.setdefault("edges", {})   # (q, state, v) -> edges_at, for every triangle
 
     def edges_at(q, st, v):
         k = (q, st, v)
@@ -129,7 +135,7 @@ def _configurations_of(patch: tuple[Square, ...], mode: str, warp: str = STANDAR
         targets = tri if scope == "own" else None
         return out + tuple(fill.long_edges_at(q, st, v, targets, known) for v in tri)
 
-    for lstate in (s for s in fill.states(leaf, known) if s in allowed):
+    for lstate in (s for s in states[leaf] if s in allowed):
         for tri in fill.triangles(leaf, lstate, known):
             base = contribution(leaf, lstate, tri)
             options = []
@@ -161,19 +167,55 @@ def enumerate_configurations(mode: str, warp: str = STANDARD,
     """All canonical configurations under ``mode`` (and warping rule ``warp``), sorted,
     with counts per class; with ``diagonal`` only those where every unsplit leaf has that
     diagonal (:mod:`prover.single_diagonal`)."""
+    return enumerate_by_diagonal(mode, warp, (diagonal,))[diagonal]
+
+
+def enumerate_by_diagonal(mode: str, warp: str = STANDARD,
+                          diagonals: tuple = (None, fill.D0, fill.D1)) -> dict:
+    """:func:`enumerate_configurations` for each of ``diagonals`` (``None``: either
+    diagonal, independently), in one walk over the neighbourhoods that shares each
+    patch's leaf states and edges: ``{diagonal: (configs, stats)}``."""
     check_warp(warp)
-    if diagonal not in (None, fill.D0, fill.D1):
-        raise ValueError(f"diagonal must be None, {fill.D0!r} or {fill.D1!r}, got {diagonal!r}")
-    seen = set()
-    done: set = set()
+    for diagonal in diagonals:
+        if diagonal not in (None, fill.D0, fill.D1):
+            raise ValueError(f"diagonal must be None, {fill.D0!r} or {fill.D1!r}, "
+                             f"got {diagonal!r}")
+    seen = {d: set() for d in diagonals}
+    done = {d: set() for d in diagonals}
     patches = 0
     for patch in neighbourhoods(mode):
         patches += 1
-        seen.update(_configurations_of(patch, mode, warp, diagonal, done))
-    configs = sorted({c.canonical() for c in seen})
-    stats = {"neighbourhoods": patches, "configurations": len(configs),
-             "by_kind": dict(sorted(Counter(c.kind for c in configs).items()))}
-    return configs, stats
+        memo: dict = {}
+        for d in diagonals:
+            seen[d].update(_configurations_of(patch, mode, warp, d, done[d], memo))
+    out = {}
+    for d in diagonals:
+        configs = sorted({c.canonical() for c in seen[d]})
+        out[d] = configs, {"neighbourhoods": patches, "configurations": len(configs),
+                           "by_kind": dict(sorted(Counter(c.kind for c in configs).items()))}
+    return out
+
+
+_BY_DIAGONAL: dict = {}              # (mode, warp) -> enumerate_by_diagonal's answer
+
+
+def by_diagonal(mode: str, warp: str = STANDARD) -> dict:
+    """Cached :func:`enumerate_by_diagonal` of ``mode`` and ``warp`` for all three
+    diagonal settings."""
+    key = (mode, check_warp(warp).name)
+    if key not in _BY_DIAGONAL:
+        _BY_DIAGONAL[key] = enumerate_by_diagonal(mode, warp)
+    return _BY_DIAGONAL[key]
+
+
+def standard_by_diagonal(mode: str, diagonal: str) -> list:
+    """The standard rule's configurations under ``mode`` with every unsplit leaf on
+    ``diagonal``: from a cached long-edge walk of the mode (:func:`without_long`) when
+    there is one, else from a cached standard walk."""
+    for (m, w), found in _BY_DIAGONAL.items():
+        if m == mode and check_warp(w).long:
+            return without_long(*found[diagonal])[0]
+    return by_diagonal(mode)[diagonal][0]
 
 
 def without_long(configs, stats) -> tuple[list[Configuration], dict]:

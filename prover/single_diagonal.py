@@ -10,7 +10,7 @@ other positions there map ``d0`` onto ``d1``, also those in which every one has 
 the quadtree has the same diagonal.  Under it:
 
 * :func:`realisable` is the set of canonical configurations of the two restricted
-  enumerations (``enumerate_configurations(mode, diagonal=...)``), a subset of the full
+  enumerations (:func:`prover.enumeration.standard_by_diagonal`), a subset of the full
   one;
 * the cases of those configurations (under the certificate's all-zero policy) are a
   subset of the certificate's cases, and the largest angle over them is certified exactly
@@ -31,7 +31,7 @@ from . import fill
 from . import intervals as I
 from .cases import CaseSet
 from .certify import Result, smaller_angle
-from .enumeration import enumerate_configurations
+from .enumeration import standard_by_diagonal
 from .upper import UpperResult, certify_upper, to_json as upper_json
 
 DIAGONALS = (fill.D0, fill.D1)
@@ -43,7 +43,7 @@ def realisable(mode: str) -> frozenset:
     diagonal (``d0`` everywhere, or ``d1`` everywhere)."""
     out = set()
     for d in DIAGONALS:
-        out.update(enumerate_configurations(mode, diagonal=d)[0])
+        out.update(standard_by_diagonal(mode, d))
     return frozenset(out)
 
 
