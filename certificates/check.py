@@ -1406,6 +1406,10 @@ def check_upper(cert: Certificate, grid: Grid) -> Upper:
     stated = set(up.limiting_cases)
     if len(stated) != len(up.limiting_cases):
         raise ClaimFailed("upper: limiting_cases lists a case twice")
+    ghosts = sorted(stated - ends_of.keys())
+    if ghosts:
+        raise ClaimFailed(f"upper: limiting_cases lists {ghosts[0]}, which is no case of "
+                          f"the certificate")
     below = up.cotangent <= above
     for cid, ends in ends_of.items():
         # with cross > 0 the test is monotone in c: passing at ``above >= c`` implies

@@ -82,6 +82,9 @@ def trimmed(cert: dict) -> dict:
     out["enumeration"].update(configurations=len(keep), cases=len(used),
                               by_kind={"leg": len(keep)})
     out.pop("upper_single_diagonal", None)     # claim 10: tests/test_single_diagonal.py
+    if "upper" in out:     # the witness is a leg case: the largest angle is the same
+        kept = {k["id"] for k in out["cases"]}
+        out["upper"]["limiting_cases"] = [k for k in out["upper"]["limiting_cases"] if k in kept]
     return rehash(out)
 
 

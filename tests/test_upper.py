@@ -260,6 +260,16 @@ def test_limiting_cases_changed(small, _check_upper):
         _check_upper(_tampered(small, limiting_cases=lim + lim[:1]))
 
 
+def test_limiting_case_that_is_no_case(small, _check_upper):
+    """An id in ``limiting_cases`` that names no case of the certificate is refused (the
+    claim is that they are exactly the cases attaining the largest angle)."""
+    lim = small["upper"]["limiting_cases"]
+    ghost = "K" + "0" * 12
+    assert ghost not in {k["id"] for k in small["cases"]}
+    with pytest.raises(check.ClaimFailed, match="limiting_cases .* no case"):
+        _check_upper(_tampered(small, limiting_cases=sorted(lim + [ghost])))
+
+
 def test_enclosure_and_witness_changed(small, _check_upper):
     lo, hi = small["upper"]["max_angle_degrees"]
     with pytest.raises(check.ClaimFailed, match="max_angle_degrees"):
