@@ -1,16 +1,17 @@
 """Benchmark ``make prove``: each phase's median over repeated runs, for one or more trees.
 
-Each run is ``make prove``'s work into a fresh temporary directory (the committed
-certificates are not touched): ``python -m prover prove --quiet --check`` where the
-tree's prover has ``--check``, else ``prove`` and then the exact checker over what it
-wrote, one process per balance mode, as older trees' ``make prove`` did.  Wall times
+Each run is ``make prove``'s work into a temporary copy of the tree's ``certificates/``
+(the committed certificates are not touched): ``python -m prover prove --quiet --check``
+with the ``--warp`` of the tree's ``make prove`` where the tree's prover has ``--check``,
+else ``prove`` and then the exact checker over what it wrote, one process per balance
+mode, as older trees' ``make prove`` did.  Wall times
 depend on the machine's load; the CPU total (every process) much less so.  Printed per tree: the median of
 every phase the prover reports, of the check, of the whole run, and the ratio to the
 first tree.  Give several trees (for example an unpacked ``git archive`` of an older
 commit, run with this same interpreter) to compare them side by side; runs alternate
 between the trees so that a change in the machine's load affects them alike.
 
-Usage: python scripts/bench_prove.py [--repeats N] [--no-check] [TREE ...]   (default: this checkout)
+Usage: python scripts/bench_prove.py [--repeats N] [--warp W] [--no-check] [TREE ...]   (default: this checkout)
 """
 from __future__ import annotations
 
@@ -18,6 +19,7 @@ import argparse
 import os
 import re
 import resource
+import shutil
 import statistics
 import subprocess
 import sys
@@ -30,11 +32,15 @@ PHASES = re.compile(r"^phase times: (.*)$", re.M)
 ITEM = re.compile(r"\s*(.+?) (\d+(?:\.\d+)?) s(?:,|$)")
 
 
-def check_wall(tree: Path, outdir: Path) -> float:
-    """The checker over ``outdir``, one process per balance mode, as ``make prove``."""
+def check_wall(tree: Path, outdir: Path, variant: bool) -> float:
+    """The checker over ``outdir``, one process per balance mode, as ``make prove``
+    (with ``variant``, the paper-long-edge certificates too)."""
     t0 = time.perf_counter()
     procs = [subprocess.Popen([sys.executable, str(tree / "certificates" / "check.py"),
-                               *sorted(str(p) for p in outdir.glob(f"{mode}-*.json"))],
+                               *sorted(str(p) for p in outdir.glob(f"{mode}-*.json")),
+                               *(sorted(str(p) for p in
+                                        outdir.glob(f"paper-long-edge/{mode}-*.json"))
+                                 if variant else [])],
                               stdout=subprocess.PIPE, text=True)
              for mode in ("corner", "edge")]
     outs = [p.communicate()[0] for p in procs]
@@ -49,18 +55,31 @@ def cpu() -> float:
     return r.ru_utime + r.ru_stime
 
 
-def one_run(tree: Path, check: bool = True) -> dict:
+def make_prove_warp(tree: Path) -> str:
+    """The ``--warp`` of the tree's ``make prove`` (``all`` where it gives none)."""
+    recipe = (tree / "Makefile").read_text().split("\nprove:", 1)[-1].split("\n\n", 1)[0]
+    m = re.search(r"--warp (\S+)", recipe)
+    return m.group(1) if m else "all"
+
+
+def one_run(tree: Path, check: bool = True, warp: str | None = None) -> dict:
     """Phase times (seconds) of one prove and check in ``tree``, as its ``make prove``
     does them: ``prove --check`` (the checker overlapping the run) where the tree's
     prover has that option, else ``prove`` and then the checker; without ``check``,
-    the prover and the report only."""
+    the prover and the report only.  ``warp``: the rules proved (default: those of the
+    tree's ``make prove``).  The output folder starts as a copy of the tree's
+    ``certificates/`` (its figures, the variant's summary, ``readings.json``), as
+    ``make prove`` finds it."""
     env = dict(os.environ, PYTHONPATH=str(tree))
     overlap = check and "--check" in (tree / "prover" / "cli.py").read_text()
+    warp = warp or make_prove_warp(tree)
     with tempfile.TemporaryDirectory() as tmp:
-        out = Path(tmp)
+        out = Path(tmp) / "certificates"
+        shutil.copytree(tree / "certificates", out)
         c0, t0 = cpu(), time.perf_counter()
         proc = subprocess.run([sys.executable, "-m", "prover", "prove", "--quiet",
-                               "--outdir", str(out), *(["--check"] if overlap else [])],
+                               "--outdir", str(out), *(["--check"] if overlap else []),
+                               *(["--warp", warp] if warp != "all" else [])],
                               cwd=tree, env=env, capture_output=True, text=True)
         prove = time.perf_counter() - t0
         if proc.returncode:
@@ -70,7 +89,7 @@ def one_run(tree: Path, check: bool = True) -> dict:
         for name, value in ITEM.findall(m.group(1) if m else ""):
             phases[name] = float(value)
         phases["prove, process wall"] = prove
-        phases["check after prove (2 processes)"] = (check_wall(tree, out)
+        phases["check after prove (2 processes)"] = (check_wall(tree, out, warp == "all")
                                                      if check and not overlap else 0.0)
         phases["total wall (make prove)"] = prove + phases["check after prove (2 processes)"]
         phases["total CPU, all processes"] = cpu() - c0
@@ -81,6 +100,8 @@ def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("trees", nargs="*", type=Path, default=[HERE])
     p.add_argument("--repeats", type=int, default=3)
+    p.add_argument("--warp", choices=("all", "standard", "paper-long-edge"),
+                   help="the rules to prove in every tree (default: each tree's make prove's)")
     p.add_argument("--no-check", action="store_true",
                    help="time the prover and the report only (no checker)")
     args = p.parse_args(argv)
@@ -88,7 +109,7 @@ def main(argv=None) -> int:
     runs = {t: [] for t in trees}
     for r in range(args.repeats):
         for t in trees:
-            runs[t].append(one_run(t, check=not args.no_check))
+            runs[t].append(one_run(t, check=not args.no_check, warp=args.warp))
             print(f"run {r + 1}/{args.repeats} {t.name}: "
                   f"{runs[t][-1]['total wall (make prove)']:.1f} s", file=sys.stderr)
     names = []
