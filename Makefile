@@ -13,7 +13,7 @@ FUZZ_EXAMPLES ?= 20000
 help:
 	@echo "make prove    regenerate the certificates and REPORT.md, then check them"
 	@echo "make check    re-verify the committed certificates with the exact checker"
-	@echo "make coq      re-check the certificates in Coq (installs coq + libcoq-interval if missing)"
+	@echo "make coq      re-check the certificates in Coq (installs coq if missing)"
 	@echo "make test     run the test suite (installs the test extras)"
 	@echo "make fuzz     long Hypothesis run (FUZZ_EXAMPLES=$(FUZZ_EXAMPLES))"
 	@echo "make bench    mesher benchmark against Triangle"
@@ -48,15 +48,15 @@ prove: $(STAMP)
 check: $(STAMP)
 	@$(CHECK)
 
-# Coq 8.16 and the Interval library from Debian, when coqc or Interval is missing (root).
-COQ_READY = command -v coqc >/dev/null 2>&1 && [ -d "$$(coqc -where)/user-contrib/Interval" ]
+# Coq 8.16 from Debian, when coqc is missing (root); nothing beyond its standard library.
+COQ_READY = command -v coqc >/dev/null 2>&1
 
 coq-install:
 	@if $(COQ_READY); then exit 0; fi; \
 	if [ "$$(id -u)" != 0 ]; then \
-	  echo "make coq: coqc or the Interval library is missing; as root run:" \
-	       "apt-get update && apt-get install -y coq libcoq-interval" >&2; exit 2; fi; \
-	apt-get update -q && DEBIAN_FRONTEND=noninteractive apt-get install -y -q coq libcoq-interval
+	  echo "make coq: coqc is missing; as root run:" \
+	       "apt-get update && apt-get install -y coq" >&2; exit 2; fi; \
+	apt-get update -q && DEBIAN_FRONTEND=noninteractive apt-get install -y -q coq
 
 coq: coq-install
 	$(PYTHON) coq/run.py certificates/*.json

@@ -20,49 +20,73 @@ From Coq Require Import FSets.FMapPositive.
 From GradedMesh Require Import Spec.
 Import ListNotations.
 
-(** ** The checker (exact rationals) *)
-
-Definition qadd (a b : qpoint) : qpoint := (fst a + fst b, snd a + snd b)%Q.
-Definition qsub (a b : qpoint) : qpoint := (fst a - fst b, snd a - snd b)%Q.
-Definition qscale (k : Q) (a : qpoint) : qpoint := (k * fst a, k * snd a)%Q.
-
-(** The two ends of the segment of an output vertex (in lowest terms, [Qred], which keeps
-    the numbers small). *)
-Definition qred_pt (a : qpoint) : qpoint := (Qred (fst a), Qred (snd a)).
-
-Definition segment (alpha : Q) (v : vertex_kind) : qpoint * qpoint :=
-  match v with
-  | Fixed p => (p, p)
-  | Warp p e => (p, qred_pt (qadd p (qscale alpha e)))
-  | OnEdge p q => (qred_pt (qadd p (qscale alpha (qsub q p))),
-                   qred_pt (qadd p (qscale (1 - alpha) (qsub q p))))
-  end.
-
-(** Cross and dot products of two vectors. *)
-Definition qcross (u v : qpoint) : Q := (fst u * snd v - snd u * fst v)%Q.
-Definition qdot (u v : qpoint) : Q := (fst u * fst v + snd u * snd v)%Q.
+(** ** The checker (exact integers on a common denominator) *)
 
 Definition qlt (x y : Q) : bool := negb (Qle_bool y x).
 
-(** At the corner [a b c]: [cross > 0] and [cross - t dot >= 0] at each vertex, with
-    [u = b - a], [v = c - a], [w = c - b]: the dot products at [a], [b], [c] are
-    [u.v], [-(w.u)] and [v.w]. *)
-Definition check_corner (t : Q) (a b c : qpoint) : bool :=
-  let u := qred_pt (qsub b a) in let v := qred_pt (qsub c a) in
-  let w := qred_pt (qsub c b) in
-  let x := qcross u v in
-  qlt 0 x && Qle_bool (t * qdot u v) x && Qle_bool (- (t * qdot w u)) x
-  && Qle_bool (t * qdot v w) x.
+(** Integer points and their operations. *)
+Definition zpoint : Type := (Z * Z)%type.
+Definition zadd (a b : zpoint) : zpoint := (fst a + fst b, snd a + snd b)%Z.
+Definition zsub (a b : zpoint) : zpoint := (fst a - fst b, snd a - snd b)%Z.
+Definition zscale (k : Z) (a : zpoint) : zpoint := (k * fst a, k * snd a)%Z.
+Definition zcross (u v : zpoint) : Z := (fst u * snd v - snd u * fst v)%Z.
+Definition zdot (u v : zpoint) : Z := (fst u * fst v + snd u * snd v)%Z.
+
+(** A rational [x] as the numerator [zq D x] over the denominator [D]; [zq_ok] tests that
+    this is exact ([zq D x / D = x]), so [D] need not be proven a common multiple. *)
+Definition zq (D : positive) (x : Q) : Z := (Qnum x * (Zpos D / Zpos (Qden x)))%Z.
+Definition zq_ok (D : positive) (x : Q) : bool :=
+  Z.eqb (zq D x * Zpos (Qden x)) (Qnum x * Zpos D).
+Definition zpt (D : positive) (p : qpoint) : zpoint := (zq D (fst p), zq D (snd p)).
+Definition zpt_ok (D : positive) (p : qpoint) : bool := zq_ok D (fst p) && zq_ok D (snd p).
+
+(** The points a vertex's segment is made of, and a common denominator of a list of
+    points (the least common multiple of their denominators). *)
+Definition kind_points (v : vertex_kind) : list qpoint :=
+  match v with Fixed p => [p] | Warp p e => [p; e] | OnEdge p q => [p; q] end.
+
+Definition lcm_den (l : list qpoint) : positive :=
+  fold_left (fun d p => Z.to_pos (Z.lcm (Z.lcm (Zpos d) (Zpos (Qden (fst p))))
+                                         (Zpos (Qden (snd p))))) l 1%positive.
+
+(** The two ends of the segment of an output vertex, with alpha = [an / ad], multiplied
+    by [ad D]: a vertex fixed at [p] ([ad P], twice), warped from [p] along [e]
+    ([ad P], [ad P + an E]), or a cut point of [p q] ([ad P + an (Q - P)],
+    [ad P + (ad - an) (Q - P)]), where [P = D p] etc. are integers. *)
+Definition zsegment (an ad : Z) (D : positive) (v : vertex_kind) : zpoint * zpoint :=
+  match v with
+  | Fixed p => let P := zscale ad (zpt D p) in (P, P)
+  | Warp p e => let P := zscale ad (zpt D p) in (P, zadd P (zscale an (zpt D e)))
+  | OnEdge p q =>
+      let P0 := zpt D p in let d := zsub (zpt D q) P0 in let P := zscale ad P0 in
+      (zadd P (zscale an d), zadd P (zscale (ad - an) d))
+  end.
+
+(** The ends to test: one for a fixed vertex (both ends are the same point), else two. *)
+Definition zends (an ad : Z) (D : positive) (v : vertex_kind) : list zpoint :=
+  let '(a, b) := zsegment an ad D v in
+  match v with Fixed _ => [a] | _ => [a; b] end.
+
+(** At the corner [a b c], with [t = tn / td]: [cross > 0] and [td cross >= tn dot] at
+    each vertex, with [u = b - a], [v = c - a], [w = c - b]: the dot products at [a],
+    [b], [c] are [u.v], [-(w.u)] and [v.w]. *)
+Definition check_zcorner (tn td : Z) (a b c : zpoint) : bool :=
+  let u := zsub b a in let v := zsub c a in let w := zsub c b in
+  let x := zcross u v in let y := (td * x)%Z in
+  (0 <? x)%Z && (tn * zdot u v <=? y)%Z && (- (tn * zdot w u) <=? y)%Z
+  && (tn * zdot v w <=? y)%Z.
 
 Definition triangle : Type := (vertex_kind * vertex_kind * vertex_kind)%type.
 
-Definition ends (alpha : Q) (v : vertex_kind) : list qpoint :=
-  let '(a, b) := segment alpha v in [a; b].
-
 Definition check_triangle (alpha t : Q) (tri : triangle) : bool :=
   let '(va, vb, vc) := tri in
-  forallb (fun a => forallb (fun b => forallb (fun c => check_corner t a b c)
-    (ends alpha vc)) (ends alpha vb)) (ends alpha va).
+  let pts := kind_points va ++ kind_points vb ++ kind_points vc in
+  let D := lcm_den pts in
+  let an := Qnum alpha in let ad := Zpos (Qden alpha) in
+  let tn := Qnum t in let td := Zpos (Qden t) in
+  forallb (zpt_ok D) pts &&
+  forallb (fun a => forallb (fun b => forallb (fun c => check_zcorner tn td a b c)
+    (zends an ad D vc)) (zends an ad D vb)) (zends an ad D va).
 
 (** The table of triangles already checked: an encoding of a triangle as a [positive]
     (a prefix code of its numbers), used only to find candidates; a hit counts only when
@@ -375,56 +399,97 @@ Proof. unfold Q2R; simpl; field. Qed.
 Lemma Q2R_0 : Q2R 0 = 0.
 Proof. unfold Q2R; simpl; field. Qed.
 
-Lemma Q2R_red q : Q2R (Qred q) = Q2R q.
-Proof. apply Qeq_eqR, Qred_correct. Qed.
-
-Ltac q2r := repeat first [rewrite Q2R_red | rewrite Q2R_plus | rewrite Q2R_minus | rewrite Q2R_mult
-                         | rewrite Q2R_opp | rewrite Q2R_1 | rewrite Q2R_0].
-
-
 Definition lerp (P Q : point) (x : R) : point :=
   (fst P + x * (fst Q - fst P), snd P + x * (snd Q - snd P)).
 
-Lemma position_lerp alpha v x :
-  position alpha v x = lerp (real (fst (segment alpha v))) (real (snd (segment alpha v))) x.
+Definition scale (k : R) (P : point) : point := (k * fst P, k * snd P).
+
+Definition zreal (p : zpoint) : point := (IZR (fst p), IZR (snd p)).
+
+Ltac izr := repeat first [rewrite plus_IZR | rewrite minus_IZR | rewrite mult_IZR
+                         | rewrite opp_IZR].
+
+Lemma IZR_pos_neq p : IZR (Zpos p) <> 0.
+Proof. apply IZR_neq; discriminate. Qed.
+
+Lemma IZR_pos_gt p : 0 < IZR (Zpos p).
+Proof. apply IZR_lt; reflexivity. Qed.
+
+Lemma zq_R D x : zq_ok D x = true -> Q2R x = IZR (zq D x) / IZR (Zpos D).
 Proof.
-  destruct v as [p | p e | p q];
-    unfold position, lerp, segment, real, qred_pt, qadd, qscale, qsub;
-    cbn [fst snd]; q2r; f_equal; ring.
+  unfold zq_ok; rewrite Z.eqb_eq; intro H; unfold Q2R.
+  pose proof (IZR_pos_neq D); pose proof (IZR_pos_neq (Qden x)).
+  replace (IZR (Qnum x)) with (IZR (zq D x) * IZR (Zpos (Qden x)) / IZR (Zpos D))
+    by (rewrite <- mult_IZR, H, mult_IZR; field; auto).
+  field; auto.
+Qed.
+
+(** With exact integers, the position on a segment is the scaled-down position on the
+    integer segment. *)
+Lemma position_z alpha D v x :
+  forallb (zpt_ok D) (kind_points v) = true ->
+  let '(z0, z1) := zsegment (Qnum alpha) (Zpos (Qden alpha)) D v in
+  position alpha v x
+  = scale (/ (IZR (Zpos (Qden alpha)) * IZR (Zpos D))) (lerp (zreal z0) (zreal z1) x).
+Proof.
+  pose proof (IZR_pos_neq D); pose proof (IZR_pos_neq (Qden alpha)).
+  assert (Ea : Q2R alpha = IZR (Qnum alpha) / IZR (Zpos (Qden alpha))) by reflexivity.
+  destruct v as [p | p e | p q]; cbn [kind_points forallb zsegment];
+    unfold zpt_ok; rewrite ?andb_true_iff; intros;
+    repeat match goal with H : _ /\ _ |- _ => destruct H end;
+    unfold position, real; rewrite ?Ea;
+    repeat match goal with H : zq_ok _ _ = true |- _ => rewrite (zq_R _ _ H); clear H end;
+    unfold zpt, zscale, zadd, zsub, zreal, lerp, scale; cbn [fst snd];
+    izr; f_equal; field; auto.
 Qed.
 
 (** The test at the first vertex: [cross - t dot]. *)
 Definition test (t : R) (A B C : point) : R := cross A B C - t * dot A B C.
 
-Lemma check_corner_real t a b c :
-  check_corner t a b c = true ->
-  let A := real a in let B := real b in let C := real c in
+Lemma test_frac (T n X Y : R) : 0 < T -> n * Y <= T * X -> X - n * / T * Y >= 0.
+Proof.
+  intros HT H.
+  replace (X - n * / T * Y) with ((T * X - n * Y) * / T) by (field; lra).
+  apply Rle_ge, Rmult_le_pos; [lra | apply Rlt_le, Rinv_0_lt_compat; exact HT].
+Qed.
+
+Lemma check_zcorner_real t a b c :
+  check_zcorner (Qnum t) (Zpos (Qden t)) a b c = true ->
+  let A := zreal a in let B := zreal b in let C := zreal c in
   cross A B C > 0 /\ test (Q2R t) A B C >= 0 /\ test (Q2R t) B C A >= 0 /\
   test (Q2R t) C A B >= 0.
 Proof.
-  unfold check_corner, qlt; rewrite !andb_true_iff, negb_true_iff.
-  set (u := qred_pt (qsub b a)); set (v := qred_pt (qsub c a)); set (w := qred_pt (qsub c b)).
+  unfold check_zcorner; rewrite !andb_true_iff, Z.ltb_lt, !Z.leb_le.
   intros [[[H0 H1] H2] H3].
-  assert (H0' : ~ (qcross u v <= 0)%Q) by (rewrite <- Qle_bool_iff; congruence).
-  apply Qnot_le_lt, Qlt_Rlt in H0'.
-  apply Qle_bool_iff, Qle_Rle in H1; apply Qle_bool_iff, Qle_Rle in H2;
-    apply Qle_bool_iff, Qle_Rle in H3.
-  assert (Ex : Q2R (qcross u v) = cross (real a) (real b) (real c))
-    by (unfold u, v, qcross, qred_pt, qsub, cross, real; cbn [fst snd]; q2r; ring).
-  assert (Ea : Q2R (qdot u v) = dot (real a) (real b) (real c))
-    by (unfold u, v, qdot, qred_pt, qsub, dot, real; cbn [fst snd]; q2r; ring).
-  assert (Eb : Q2R (- (t * qdot w u)) = Q2R t * dot (real b) (real c) (real a))
-    by (unfold w, u, qdot, qred_pt, qsub, dot, real; cbn [fst snd]; q2r; ring).
-  assert (Ec : Q2R (t * qdot v w) = Q2R t * dot (real c) (real a) (real b))
-    by (unfold v, w, qdot, qred_pt, qsub, dot, real; cbn [fst snd]; q2r; ring).
-  rewrite Q2R_mult, Ea, Ex in H1; rewrite Eb, Ex in H2; rewrite Ec, Ex in H3;
-    rewrite Ex, Q2R_0 in H0'.
-  unfold test; simpl.
-  assert (Hb : cross (real b) (real c) (real a) = cross (real a) (real b) (real c))
+  apply IZR_lt in H0; apply IZR_le in H1; apply IZR_le in H2; apply IZR_le in H3.
+  repeat (rewrite mult_IZR in H1 || rewrite mult_IZR in H2 || rewrite mult_IZR in H3
+          || rewrite opp_IZR in H2).
+  set (u := zsub b a) in *; set (v := zsub c a) in *; set (w := zsub c b) in *.
+  assert (Ex : IZR (zcross u v) = cross (zreal a) (zreal b) (zreal c))
+    by (unfold u, v, zcross, zsub, cross, zreal; cbn [fst snd];
+        izr; ring).
+  assert (Ea : IZR (zdot u v) = dot (zreal a) (zreal b) (zreal c))
+    by (unfold u, v, zdot, zsub, dot, zreal; cbn [fst snd];
+        izr; ring).
+  assert (Eb : - IZR (zdot w u) = dot (zreal b) (zreal c) (zreal a))
+    by (unfold w, u, zdot, zsub, dot, zreal; cbn [fst snd];
+        izr; ring).
+  assert (Ec : IZR (zdot v w) = dot (zreal c) (zreal a) (zreal b))
+    by (unfold v, w, zdot, zsub, dot, zreal; cbn [fst snd];
+        izr; ring).
+  assert (Hb : cross (zreal b) (zreal c) (zreal a) = cross (zreal a) (zreal b) (zreal c))
     by (unfold cross; ring).
-  assert (Hc : cross (real c) (real a) (real b) = cross (real a) (real b) (real c))
+  assert (Hc : cross (zreal c) (zreal a) (zreal b) = cross (zreal a) (zreal b) (zreal c))
     by (unfold cross; ring).
-  rewrite Hb, Hc; repeat split; lra.
+  rewrite Ex in H0, H1, H2, H3; rewrite Ea in H1; rewrite Ec in H3.
+  replace (- (IZR (Qnum t) * IZR (zdot w u))) with (IZR (Qnum t) * - IZR (zdot w u)) in H2
+    by ring; rewrite Eb in H2.
+  pose proof (IZR_pos_gt (Qden t)) as HT.
+  unfold test, Q2R; rewrite Hb, Hc; repeat split.
+  - lra.
+  - apply test_frac; assumption.
+  - apply test_frac; assumption.
+  - apply test_frac; assumption.
 Qed.
 
 (** ** The endpoint lemma, once for all *)
@@ -579,6 +644,30 @@ Qed.
 
 (** ** Soundness *)
 
+Lemma cross_scale k A B C : cross (scale k A) (scale k B) (scale k C) = k * k * cross A B C.
+Proof. unfold cross, scale; simpl; ring. Qed.
+
+Lemma test_scale t k A B C : test t (scale k A) (scale k B) (scale k C) = k * k * test t A B C.
+Proof. unfold test, cross, dot, scale; simpl; ring. Qed.
+
+Lemma lerp_same P x : lerp P P x = P.
+Proof. destruct P; unfold lerp; simpl; f_equal; ring. Qed.
+
+(** Each corner of a segment's parameter box is one of the ends [zends] tests. *)
+Lemma zends_pick an ad D v r :
+  In r [0; 1] ->
+  let '(z0, z1) := zsegment an ad D v in
+  exists p, In p (zends an ad D v) /\ lerp (zreal z0) (zreal z1) r = zreal p.
+Proof.
+  intros Hr; unfold zends; destruct (zsegment an ad D v) as [z0 z1] eqn:E.
+  destruct Hr as [<- | [<- | []]].
+  - exists z0; rewrite lerp_0; destruct v; simpl; auto.
+  - destruct v as [p | p e | p q].
+    + exists z0; simpl in E; injection E as <- <-; rewrite lerp_same; simpl; auto.
+    + exists z1; rewrite lerp_1; simpl; auto.
+    + exists z1; rewrite lerp_1; simpl; auto.
+Qed.
+
 Lemma triangle_good alpha theta t va vb vc xa xb xc :
   0 < Q2R theta * PI / 180 < PI / 2 -> tan (Q2R theta * PI / 180) <= Q2R t -> 0 <= Q2R t ->
   check_triangle alpha t (va, vb, vc) = true ->
@@ -586,66 +675,80 @@ Lemma triangle_good alpha theta t va vb vc xa xb xc :
   good_triangle theta (position alpha va xa) (position alpha vb xb) (position alpha vc xc).
 Proof.
   intros Hth Htan Ht Hchk Ia Ib Ic.
-  rewrite !position_lerp.
-  destruct (segment alpha va) as [a0 a1] eqn:Ea, (segment alpha vb) as [b0 b1] eqn:Eb,
-    (segment alpha vc) as [c0 c1] eqn:Ec; simpl.
-  unfold check_triangle, ends in Hchk; rewrite Ea, Eb, Ec in Hchk.
+  unfold check_triangle in Hchk; rewrite andb_true_iff in Hchk; destruct Hchk as [Hok Hchk].
+  set (D := lcm_den (kind_points va ++ kind_points vb ++ kind_points vc)) in *.
+  rewrite !forallb_app, !andb_true_iff in Hok; destruct Hok as [Oa [Ob Oc]].
+  pose proof (position_z alpha D va xa Oa) as Pa; pose proof (position_z alpha D vb xb Ob) as Pb;
+    pose proof (position_z alpha D vc xc Oc) as Pc.
+  pose proof (zends_pick (Qnum alpha) (Zpos (Qden alpha)) D va) as Ka;
+    pose proof (zends_pick (Qnum alpha) (Zpos (Qden alpha)) D vb) as Kb;
+    pose proof (zends_pick (Qnum alpha) (Zpos (Qden alpha)) D vc) as Kc.
+  destruct (zsegment (Qnum alpha) (Zpos (Qden alpha)) D va) as [a0 a1];
+    destruct (zsegment (Qnum alpha) (Zpos (Qden alpha)) D vb) as [b0 b1];
+    destruct (zsegment (Qnum alpha) (Zpos (Qden alpha)) D vc) as [c0 c1].
+  rewrite Pa, Pb, Pc; clear Pa Pb Pc.
+  set (kk := / (IZR (Zpos (Qden alpha)) * IZR (Zpos D))).
+  assert (Hkk : 0 < kk * kk).
+  { pose proof (IZR_pos_gt D); pose proof (IZR_pos_gt (Qden alpha)).
+    assert (0 < kk) by (apply Rinv_0_lt_compat, Rmult_lt_0_compat; auto). nra. }
   assert (Hcorner : forall i j k, In i [0; 1] -> In j [0; 1] -> In k [0; 1] ->
-    let A := lerp (real a0) (real a1) i in let B := lerp (real b0) (real b1) j in
-    let C := lerp (real c0) (real c1) k in
+    let A := lerp (zreal a0) (zreal a1) i in let B := lerp (zreal b0) (zreal b1) j in
+    let C := lerp (zreal c0) (zreal c1) k in
     cross A B C > 0 /\ test (Q2R t) A B C >= 0 /\ test (Q2R t) B C A >= 0 /\
     test (Q2R t) C A B >= 0).
-  { intros i j k Hi Hj Hk.
-    assert (Pick : forall (P0 P1 : qpoint) r, In r [0; 1] ->
-              exists p, In p [P0; P1] /\ lerp (real P0) (real P1) r = real p).
-    { intros P0 P1 r [<- | [<- | []]]; [exists P0 | exists P1];
-        (split; [simpl; auto | now rewrite ?lerp_0, ?lerp_1]). }
-    destruct (Pick a0 a1 i Hi) as [a [Ha ->]], (Pick b0 b1 j Hj) as [b [Hb ->]],
-      (Pick c0 c1 k Hk) as [c [Hc ->]].
+  { intros i j l Hi Hj Hl.
+    destruct (Ka i Hi) as [a [Ha ->]], (Kb j Hj) as [b [Hb ->]], (Kc l Hl) as [c [Hc ->]].
     rewrite forallb_forall in Hchk; specialize (Hchk a Ha).
     rewrite forallb_forall in Hchk; specialize (Hchk b Hb).
     rewrite forallb_forall in Hchk; specialize (Hchk c Hc).
-    exact (check_corner_real _ _ _ _ Hchk). }
-  set (LA := lerp (real a0) (real a1)); set (LB := lerp (real b0) (real b1));
-    set (LC := lerp (real c0) (real c1)).
+    exact (check_zcorner_real _ _ _ _ Hchk). }
+  set (LA := lerp (zreal a0) (zreal a1)); set (LB := lerp (zreal b0) (zreal b1));
+    set (LC := lerp (zreal c0) (zreal c1)).
   assert (Ht0 : 0 <= 0) by lra.
   assert (Hcross : cross (LA xa) (LB xb) (LC xc) > 0).
   { apply (box (fun w => w > 0) (fun x y z => cross (LA x) (LB y) (LC z)) upward_pos);
       auto.
     - intros y z; eapply concave1_ext;
-        [| exact (test_slot1 0 (real a0) (real a1) (LB y) (LC z) Ht0)].
+        [| exact (test_slot1 0 (zreal a0) (zreal a1) (LB y) (LC z) Ht0)].
       intro w; apply cross_test.
-    - intros x z; eapply concave1_ext; [| exact (test_slot2 0 (LA x) (real b0) (real b1) (LC z))].
+    - intros x z; eapply concave1_ext; [| exact (test_slot2 0 (LA x) (zreal b0) (zreal b1) (LC z))].
       intro w; apply cross_test.
-    - intros x y; eapply concave1_ext; [| exact (test_slot3 0 (LA x) (LB y) (real c0) (real c1))].
+    - intros x y; eapply concave1_ext; [| exact (test_slot3 0 (LA x) (LB y) (zreal c0) (zreal c1))].
       intro w; apply cross_test.
     - intros i j k Hi Hj Hk; apply (Hcorner i j k Hi Hj Hk). }
   assert (HA : test (Q2R t) (LA xa) (LB xb) (LC xc) >= 0).
   { apply (box (fun w => w >= 0) (fun x y z => test (Q2R t) (LA x) (LB y) (LC z))
              upward_nonneg); auto.
-    - intros y z; exact (test_slot1 _ (real a0) (real a1) (LB y) (LC z) Ht).
-    - intros x z; exact (test_slot2 _ (LA x) (real b0) (real b1) (LC z)).
-    - intros x y; exact (test_slot3 _ (LA x) (LB y) (real c0) (real c1)).
+    - intros y z; exact (test_slot1 _ (zreal a0) (zreal a1) (LB y) (LC z) Ht).
+    - intros x z; exact (test_slot2 _ (LA x) (zreal b0) (zreal b1) (LC z)).
+    - intros x y; exact (test_slot3 _ (LA x) (LB y) (zreal c0) (zreal c1)).
     - intros i j k Hi Hj Hk; apply (Hcorner i j k Hi Hj Hk). }
   assert (HB : test (Q2R t) (LB xb) (LC xc) (LA xa) >= 0).
   { apply (box (fun w => w >= 0) (fun x y z => test (Q2R t) (LB y) (LC z) (LA x))
              upward_nonneg); auto.
-    - intros y z; exact (test_slot3 _ (LB y) (LC z) (real a0) (real a1)).
-    - intros x z; exact (test_slot1 _ (real b0) (real b1) (LC z) (LA x) Ht).
-    - intros x y; exact (test_slot2 _ (LB y) (real c0) (real c1) (LA x)).
+    - intros y z; exact (test_slot3 _ (LB y) (LC z) (zreal a0) (zreal a1)).
+    - intros x z; exact (test_slot1 _ (zreal b0) (zreal b1) (LC z) (LA x) Ht).
+    - intros x y; exact (test_slot2 _ (LB y) (zreal c0) (zreal c1) (LA x)).
     - intros i j k Hi Hj Hk; apply (Hcorner i j k Hi Hj Hk). }
   assert (HC : test (Q2R t) (LC xc) (LA xa) (LB xb) >= 0).
   { apply (box (fun w => w >= 0) (fun x y z => test (Q2R t) (LC z) (LA x) (LB y))
              upward_nonneg); auto.
-    - intros y z; exact (test_slot2 _ (LC z) (real a0) (real a1) (LB y)).
-    - intros x z; exact (test_slot3 _ (LC z) (LA x) (real b0) (real b1)).
-    - intros x y; exact (test_slot1 _ (real c0) (real c1) (LA x) (LB y) Ht).
+    - intros y z; exact (test_slot2 _ (LC z) (zreal a0) (zreal a1) (LB y)).
+    - intros x z; exact (test_slot3 _ (LC z) (LA x) (zreal b0) (zreal b1)).
+    - intros x y; exact (test_slot1 _ (zreal c0) (zreal c1) (LA x) (LB y) Ht).
     - intros i j k Hi Hj Hk; apply (Hcorner i j k Hi Hj Hk). }
+  assert (Sx : forall A B C, cross A B C > 0 -> cross (scale kk A) (scale kk B) (scale kk C) > 0)
+    by (intros; rewrite cross_scale; apply Rmult_lt_0_compat; lra).
+  assert (St : forall A B C, test (Q2R t) A B C >= 0 ->
+                 test (Q2R t) (scale kk A) (scale kk B) (scale kk C) >= 0)
+    by (intros; rewrite test_scale; apply Rle_ge, Rmult_le_pos; lra).
   unfold good_triangle; repeat split.
-  - exact Hcross.
-  - exact (angle_ge _ _ _ _ _ Hth Htan Hcross HA).
-  - apply (angle_ge _ _ _ _ _ Hth Htan); [rewrite cross_rot; exact Hcross | exact HB].
-  - apply (angle_ge _ _ _ _ _ Hth Htan); [rewrite <- cross_rot; exact Hcross | exact HC].
+  - exact (Sx _ _ _ Hcross).
+  - exact (angle_ge _ _ _ _ _ Hth Htan (Sx _ _ _ Hcross) (St _ _ _ HA)).
+  - apply (angle_ge _ _ _ _ _ Hth Htan); [apply Sx; rewrite cross_rot; exact Hcross |].
+    exact (St _ _ _ HB).
+  - apply (angle_ge _ _ _ _ _ Hth Htan); [apply Sx; rewrite <- cross_rot; exact Hcross |].
+    exact (St _ _ _ HC).
 Qed.
 
 Lemma theta_range theta :

@@ -5,11 +5,10 @@ inspect ``Print Assumptions`` of its theorem.
 Usage: ``python3 coq/run.py [--build DIR] [-j N] CERTIFICATE.json ...``
 
 Per certificate it prints ``COQ VERIFIED <file>: theorem <name> ... in <s> s`` when
-``coqc`` accepts the file and the theorem rests on no axiom outside ``ALLOWED`` (the
-axioms of Coq's classical reals, and the specifications of the kernel's primitive 63-bit
-integers and floats, which the Interval library's computations use); else
+``coqc`` accepts the file and ``Print Assumptions`` of the theorem lists exactly the
+standard axioms of Coq's classical real numbers (``REALS_AXIOMS``), nothing more; else
 ``COQ FAILED <file>: <why>``.  Exit status 0 when all are verified, 1 when any failed,
-2 when ``coqc`` or the Interval library is missing or a certificate is refused.
+2 when ``coqc`` is missing or a certificate is refused.
 Standard library only.
 """
 from __future__ import annotations
@@ -30,29 +29,22 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 import gen  # noqa: E402
 
-LIBRARY = ("Spec.v", "Check.v")
-# The standard axioms of Coq's real numbers (Reals is built on them) ...
+LIBRARY = ("Spec.v", "Tangent.v", "Check.v")     # in dependency order
+# The standard axioms of Coq's real numbers (Reals is built on them): a theorem must rest
+# on exactly these.
 REALS_AXIOMS = {
     "ClassicalDedekindReals.sig_forall_dec",
     "ClassicalDedekindReals.sig_not_dec",
     "FunctionalExtensionality.functional_extensionality_dep",
     "Classical_Prop.classic",
 }
-# ... and the kernel's primitive integers and floats, declared in the standard library as
-# primitives with their specifications (used by Interval's reflexive computations).
-PRIMITIVE_PREFIXES = ("PrimInt63.", "Uint63.", "PrimFloat.", "FloatOps.", "FloatAxioms.",
-                      "Sint63.")
-MISSING = ("coqc or the Interval library is missing: run `make coq` (it installs the "
-           "Debian packages coq and libcoq-interval with apt-get, as root)")
+MISSING = ("coqc is missing: run `make coq` (it installs the Debian package coq with "
+           "apt-get, as root)")
 
 
 def coq_available() -> bool:
-    """``coqc`` on the path and the Interval library in its user-contrib."""
-    coqc = shutil.which("coqc")
-    if coqc is None:
-        return False
-    where = subprocess.run([coqc, "-where"], capture_output=True, text=True).stdout.strip()
-    return (Path(where) / "user-contrib" / "Interval").is_dir()
+    """``coqc`` on the path."""
+    return shutil.which("coqc") is not None
 
 
 def coqc(build: Path, name: str) -> subprocess.CompletedProcess:
@@ -97,7 +89,14 @@ def axioms(output: str) -> list[str]:
 
 
 def unexpected(names: list[str]) -> list[str]:
-    return [n for n in names if n not in REALS_AXIOMS and not n.startswith(PRIMITIVE_PREFIXES)]
+    """The listed names that are not axioms of the reals."""
+    return [n for n in names if n not in REALS_AXIOMS]
+
+
+def missing_reals(names: list[str]) -> list[str]:
+    """The axioms of the reals that are not listed (a theorem about Coq's reals that does
+    not rest on them all is not the statement expected: the listing is incomplete)."""
+    return sorted(REALS_AXIOMS - set(names))
 
 
 def failing_lemma(build: Path, name: str, output: str) -> str:
@@ -139,12 +138,14 @@ def check_one(path: Path, build: Path, show: bool = False) -> tuple[bool, str]:
     bad = unexpected(found)
     if bad:
         return False, f"COQ FAILED {path}: theorem {name} rests on {', '.join(bad)}"
-    reals = sorted(n for n in found if n in REALS_AXIOMS)
-    listing = ("\n" + out[out.index("Axioms:"):].rstrip()) if show and found else ""
+    if missing_reals(found):
+        return False, (f"COQ FAILED {path}: Print Assumptions of {name} does not list "
+                       f"{', '.join(missing_reals(found))}")
+    listing = ("\n" + out[out.index("Axioms:"):].rstrip()) if show else ""
     return True, (f"COQ VERIFIED {path}: theorem {name}, {len(cert['configurations'])} "
                   f"configurations, angles >= {cert['threshold']['degrees']} deg, in "
-                  f"{seconds:.1f} s, cpu {done.cpu:.1f} s (axioms: {', '.join(reals)}; "
-                  f"{len(found) - len(reals)} primitive-integer declarations and specifications)" + listing)
+                  f"{seconds:.1f} s, cpu {done.cpu:.1f} s (axioms: exactly the reals' "
+                  f"{', '.join(sorted(found))})" + listing)
 
 
 def main(argv=None) -> int:

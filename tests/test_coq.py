@@ -1,7 +1,7 @@
 """Tests of the Coq re-check of the certificates (``coq/``).
 
-Without Coq (``coqc`` and the Interval library) the Coq tests skip, except under
-``CI=true``, where they fail: CI installs Coq first (``.ci/run``).  The translation
+Without Coq (``coqc``) the Coq tests skip, except under ``CI=true``, where they fail: CI
+installs Coq first (``.ci/run``).  The translation
 (``coq/gen.py``) and the axiom filter of ``coq/run.py`` are tested without Coq.
 
 The default suite checks the default certificate (corner, drop, alpha = 0.309017) in Coq,
@@ -17,6 +17,7 @@ import importlib.util
 import json
 import math
 import os
+import re
 import subprocess
 import sys
 from fractions import Fraction as F
@@ -68,19 +69,37 @@ def load(path: Path = DEFAULT) -> dict:
 # ------------------------------------------------------------- without Coq
 
 def test_translation_is_literal():
+    """Expanding the named points and edge lists of the generated file gives back every
+    configuration of the JSON, in order, each number as its ``p # q`` literal."""
     cert = load()
     text = gen.translate(cert, "default", DEFAULT.name)
-    assert text.count("Config (") == len(cert["configurations"])
     assert "Definition alpha : Q := (309017 # 1000000)." in text
     assert f"Definition theta : Q := {gen.q(cert['threshold']['degrees'])}." in text
     assert f"Definition t : Q := {gen.q(cert['threshold']['tangent'])}." in text
     assert "Definition keep_all_zero : bool := false." in text
-    first = cert["configurations"][0]
-    lists: dict = {}
-    assert f"[\n  {gen.config(first, lists)};" in text        # first, its lists named first
-    for body, name in lists.items():
-        assert f"Definition {name} : list qpoint := {body}." in text
+    points = dict(re.findall(r"^Definition (P\d+) : qpoint := (.*)\.$", text, re.M))
+    lists = {n: [points[x] for x in re.findall(r"P\d+", body)] for n, body in
+             re.findall(r"^Definition (E\d+) : list qpoint := \[(.*)\]\.$", text, re.M)}
+    assert len(set(points.values())) == len(points)      # each point written once
+    body = text.split("Definition configurations : list config := [\n  ", 1)[1]
+    body = body.split("].", 1)[0]
+    rows = [r.split() for r in body.split(";\n  ")]
+    assert len(rows) == len(cert["configurations"])
+    for row, c in zip(rows, cert["configurations"]):
+        assert row[0] == "Config"
+        assert [points[x] for x in row[1:4]] == [gen.pt(p) for p in c["triangle"]]
+        assert [lists[x] for x in row[4:]] == [[gen.pt(e) for e in es] for es in c["edges"]]
     assert gen.q("-1/2") == "(-1 # 2)" and gen.q("3") == "(3 # 1)"
+
+
+def test_removed_case_changes_nothing():
+    """Coq derives the cases from the configurations: removing a case from the JSON
+    leaves the generated file, so the theorem and its proof obligations, unchanged."""
+    cert = load()
+    fewer = copy.deepcopy(cert)
+    del fewer["cases"][len(fewer["cases"]) // 2]
+    assert len(fewer["cases"]) == len(cert["cases"]) - 1
+    assert gen.translate(fewer, "x", "x.json") == gen.translate(cert, "x", "x.json")
 
 
 @pytest.mark.parametrize("change, message", [
@@ -97,13 +116,18 @@ def test_translation_refuses_other_models(change, message):
 
 
 def test_axiom_filter():
+    """Exactly the reals' four axioms pass: a primitive-integer specification, a named
+    assumption or a missing axiom of the reals is reported."""
     out = ("Axioms:\nClassicalDedekindReals.sig_forall_dec\n  : forall P : nat -> Prop,"
            "\n    {n : nat | ~ P n} + {forall n : nat, P n}\nUint63.add_spec : forall x y,"
            " x = y\nmy_completeness : forall c, c = c\n")
     found = run.axioms(out)
     assert found == ["ClassicalDedekindReals.sig_forall_dec", "Uint63.add_spec",
                      "my_completeness"]
-    assert run.unexpected(found) == ["my_completeness"]
+    assert run.unexpected(found) == ["Uint63.add_spec", "my_completeness"]
+    assert run.missing_reals(found) == sorted(run.REALS_AXIOMS - {found[0]})
+    assert run.unexpected(sorted(run.REALS_AXIOMS)) == []
+    assert run.missing_reals(sorted(run.REALS_AXIOMS)) == []
     assert run.axioms("Closed under the global context") == []
 
 
@@ -135,7 +159,8 @@ def test_default_certificate_in_coq(build):
     code, out = run_coq(build, DEFAULT)
     assert code == 0, out
     assert f"COQ VERIFIED {DEFAULT}: theorem corner_drop_alpha_0_309017" in out
-    assert "ClassicalDedekindReals.sig_forall_dec" in out
+    assert "axioms: exactly the reals' ClassicalDedekindReals.sig_forall_dec" in out
+    assert "Uint63" not in out and "PrimInt63" not in out
 
 
 @pytest.mark.slow

@@ -1,0 +1,201 @@
+(** * [tan theta <= t] from the standard library alone.
+
+    A certificate states a rational [t >= tan theta] (theta in degrees).  This file proves
+    it by computation in exact rationals, with no library beyond Coq's [Reals]:
+    - [PI <= pi_hi] (a 20-digit decimal), proven once here from Machin's formula in the
+      standard library ([Machin.PI_2_3_7_ineq]: [PI / 4] is below every partial sum of
+      [2 atan (1/3) + atan (1/7)] that ends on an even term);
+    - so [y := theta PI / 180 <= x := theta pi_hi / 180], and [sin y <= sin x <= S],
+      [cos y >= cos x >= C] with [S], [C] the standard library's alternating Taylor
+      bounds ([Rtrigo1.sin_bound], [Rtrigo1.cos_bound]) evaluated at the rational [x];
+    - [tan y = sin y / cos y <= S / C <= t] when [0 < C] and [S <= t C].
+    The real sums of the standard library are computed by their exact rational
+    counterparts ([qsum], [qpow], [pfact]), shown equal to them by induction. *)
+
+From Coq Require Import Reals QArith Qreals ZArith Lra Psatz.
+From Coq Require Import Reals.Machin.
+
+Open Scope R_scope.
+
+(** ** Rational counterparts of the standard library's sums *)
+
+Fixpoint qsum (f : nat -> Q) (n : nat) : Q :=
+  match n with
+  | O => f O
+  | S m => Qred (qsum f m + f (S m))
+  end.
+
+Fixpoint qpow (x : Q) (n : nat) : Q :=
+  match n with
+  | O => 1%Q
+  | S m => (x * qpow x m)%Q
+  end.
+
+(** [n!] as a [positive]. *)
+Fixpoint pfact (n : nat) : positive :=
+  match n with
+  | O => 1%positive
+  | S m => (Pos.of_succ_nat m * pfact m)%positive
+  end.
+
+Lemma Q2R_red q : Q2R (Qred q) = Q2R q.
+Proof. apply Qeq_eqR, Qred_correct. Qed.
+
+Lemma qsum_R (f : nat -> Q) (g : nat -> R) n :
+  (forall i, Q2R (f i) = g i) -> Q2R (qsum f n) = sum_f_R0 g n.
+Proof.
+  intros E; induction n as [| n IH]; cbn [qsum sum_f_R0]; [apply E |].
+  rewrite Q2R_red, Q2R_plus, IH, E; reflexivity.
+Qed.
+
+Lemma qpow_R x n : Q2R (qpow x n) = Q2R x ^ n.
+Proof.
+  induction n as [| n IH]; simpl.
+  - unfold Q2R; simpl; field.
+  - rewrite Q2R_mult, IH; reflexivity.
+Qed.
+
+Lemma pos_succ_R n : IZR (Zpos (Pos.of_succ_nat n)) = INR (S n).
+Proof. rewrite Zpos_P_of_succ_nat, <- Nat2Z.inj_succ, <- INR_IZR_INZ; reflexivity. Qed.
+
+Lemma pfact_R n : IZR (Zpos (pfact n)) = INR (fact n).
+Proof.
+  induction n as [| n IH]; [reflexivity |].
+  cbn [pfact fact]; rewrite Pos2Z.inj_mul, mult_IZR, pos_succ_R, IH, <- mult_INR.
+  reflexivity.
+Qed.
+
+Lemma Q2R_inv_pos p : Q2R (1 # p) = / IZR (Zpos p).
+Proof. unfold Q2R; simpl; field; apply IZR_neq; discriminate. Qed.
+
+Definition qalt (i : nat) : Q := qpow (-1) i.
+
+Lemma qalt_R i : Q2R (qalt i) = (-1) ^ i.
+Proof.
+  unfold qalt; rewrite qpow_R; f_equal; unfold Q2R; simpl; field.
+Qed.
+
+(** ** [PI <= pi_hi] *)
+
+Definition pi_hi : Q := 31415926535897932385 # 10000000000000000000.
+
+Definition qratan (x : Q) (n : nat) : Q :=
+  (qpow x (2 * n + 1) * (1 # Pos.of_succ_nat (2 * n)))%Q.
+
+Lemma qratan_R x n : Q2R (qratan x n) = Ratan_seq (Q2R x) n.
+Proof.
+  unfold qratan, Ratan_seq; rewrite Q2R_mult, qpow_R, Q2R_inv_pos, pos_succ_R.
+  replace (S (2 * n)) with (2 * n + 1)%nat by lia; reflexivity.
+Qed.
+
+Definition qmachin (i : nat) : Q :=
+  (qalt i * (2 * qratan (1 # 3) i + qratan (1 # 7) i))%Q.
+
+Lemma qmachin_R i : Q2R (qmachin i) = tg_alt PI_2_3_7_tg i.
+Proof.
+  unfold qmachin, tg_alt, PI_2_3_7_tg.
+  rewrite Q2R_mult, qalt_R, Q2R_plus, Q2R_mult, !qratan_R.
+  replace (Q2R 2) with 2 by (unfold Q2R; simpl; field).
+  replace (Q2R (1 # 3)) with (/ 3) by (unfold Q2R; simpl; field).
+  replace (Q2R (1 # 7)) with (/ 7) by (unfold Q2R; simpl; field).
+  reflexivity.
+Qed.
+
+Lemma PI_le_pi_hi : PI <= Q2R pi_hi.
+Proof.
+  destruct (PI_2_3_7_ineq 15) as [_ H].
+  rewrite <- (qsum_R qmachin _ _ qmachin_R) in H.
+  assert (E : (4 * qsum qmachin (2 * 15) <= pi_hi)%Q)
+    by (apply Qle_bool_iff; vm_compute; reflexivity).
+  apply Qle_Rle in E; rewrite Q2R_mult in E.
+  replace (Q2R 4) with 4 in E by (unfold Q2R; simpl; field).
+  lra.
+Qed.
+
+(** ** The Taylor bounds at a rational *)
+
+Definition qsin_term (x : Q) (i : nat) : Q :=
+  (qalt i * (qpow x (2 * i + 1) * (1 # pfact (2 * i + 1))))%Q.
+
+Definition qcos_term (x : Q) (i : nat) : Q :=
+  (qalt i * (qpow x (2 * i) * (1 # pfact (2 * i))))%Q.
+
+Lemma qsin_term_R x i : Q2R (qsin_term x i) = sin_term (Q2R x) i.
+Proof.
+  unfold qsin_term, sin_term; rewrite !Q2R_mult, qalt_R, qpow_R, Q2R_inv_pos, pfact_R.
+  reflexivity.
+Qed.
+
+Lemma qcos_term_R x i : Q2R (qcos_term x i) = cos_term (Q2R x) i.
+Proof.
+  unfold qcos_term, cos_term; rewrite !Q2R_mult, qalt_R, qpow_R, Q2R_inv_pos, pfact_R.
+  reflexivity.
+Qed.
+
+(** The number of terms: [sin_approx x 6] (above [sin x]) and [cos_approx x 5] (below
+    [cos x]), i.e. [n = 2] in [sin_bound] and [cos_bound]: for the certificates' angles
+    (x about 0.1) the omitted terms are below 1e-20. *)
+Definition taylor_n : nat := 2.
+
+(** [x] rounded up to a multiple of [2^-64] (its exactness is not needed: [tan_check]
+    tests that the result is above [x]); it keeps the numbers of the sums small. *)
+Definition round_up (x : Q) : Q :=
+  Qmake ((Qnum x * Zpos (2 ^ 64) + Zpos (Qden x) - 1) / Zpos (Qden x))%Z (2 ^ 64).
+
+(** The check: [0 < theta], [theta pi_hi / 180 <= x <= 3/2 < PI / 2], [0 < C] and
+    [S <= t C], with [S] and [C] the Taylor bounds at [x]. *)
+Definition tan_check (theta t : Q) : bool :=
+  let x := round_up (theta * pi_hi / 180) in
+  let S := qsum (qsin_term x) (2 * (taylor_n + 1)) in
+  let C := qsum (qcos_term x) (2 * taylor_n + 1) in
+  negb (Qle_bool theta 0) && Qle_bool (theta * pi_hi / 180) x && Qle_bool x (3 # 2)
+  && negb (Qle_bool C 0) && Qle_bool S (t * C).
+
+Lemma qlt_true a b : negb (Qle_bool b a) = true -> Q2R a < Q2R b.
+Proof.
+  rewrite negb_true_iff; intro H; apply Qlt_Rlt, Qnot_le_lt.
+  rewrite <- Qle_bool_iff; congruence.
+Qed.
+
+Lemma qle_true a b : Qle_bool a b = true -> Q2R a <= Q2R b.
+Proof. intro H; apply Qle_Rle, Qle_bool_iff, H. Qed.
+
+Theorem tan_check_sound theta t :
+  tan_check theta t = true -> tan (Q2R theta * PI / 180) <= Q2R t.
+Proof.
+  unfold tan_check; set (x := round_up (theta * pi_hi / 180)).
+  rewrite !andb_true_iff; intros [[[[H0 Hup] Hx] HC] HS].
+  apply qlt_true in H0; apply qle_true in Hup; apply qle_true in Hx; apply qlt_true in HC;
+    apply qle_true in HS.
+  rewrite Q2R_mult in HS.
+  rewrite (qsum_R _ _ _ (qsin_term_R x)) in HS; rewrite (qsum_R _ _ _ (qcos_term_R x)) in HC, HS.
+  fold (sin_approx (Q2R x) (2 * (taylor_n + 1))) in HS.
+  fold (cos_approx (Q2R x) (2 * taylor_n + 1)) in HC, HS.
+  replace (Q2R 0) with 0 in H0, HC by (unfold Q2R; simpl; field).
+  replace (Q2R (3 # 2)) with (3 / 2) in Hx by (unfold Q2R; simpl; field).
+  assert (Ex : Q2R theta * Q2R pi_hi / 180 <= Q2R x).
+  { rewrite Q2R_div, Q2R_mult in Hup by (unfold Qeq; simpl; discriminate).
+    replace (Q2R 180) with 180 in Hup by (unfold Q2R; simpl; field); exact Hup. }
+  pose proof PI_le_pi_hi as Hpi; pose proof PI_RGT_0 as Hpi0; pose proof PI2_3_2 as Hpi2.
+  set (y := Q2R theta * PI / 180).
+  assert (Hy0 : 0 <= y) by (unfold y; apply Rmult_le_pos; [apply Rmult_le_pos |]; lra).
+  assert (Hyx : y <= Q2R x).
+  { assert (y <= Q2R theta * Q2R pi_hi / 180); [| lra].
+    unfold y, Rdiv; apply Rmult_le_compat_r; [lra |]; apply Rmult_le_compat_l; lra. }
+  assert (Hx0 : 0 <= Q2R x) by lra.
+  destruct (sin_bound (Q2R x) taylor_n Hx0 ltac:(lra)) as [_ Hs].
+  destruct (cos_bound (Q2R x) taylor_n ltac:(lra) ltac:(lra)) as [Hc _].
+  assert (Hsy : sin y <= sin (Q2R x)) by (apply sin_incr_1; lra).
+  assert (Hcy : cos (Q2R x) <= cos y) by (apply cos_decr_1; lra).
+  assert (Hs0 : 0 <= sin y) by (apply sin_ge_0; lra).
+  set (S := sin_approx (Q2R x) (2 * (taylor_n + 1))) in *.
+  set (C := cos_approx (Q2R x) (2 * taylor_n + 1)) in *.
+  unfold tan; apply (Rmult_le_reg_r (cos y)); [lra |].
+  unfold Rdiv; rewrite Rmult_assoc, Rinv_l by lra; rewrite Rmult_1_r.
+  assert (S0 : 0 <= S) by lra.
+  assert (Q2R t * C <= Q2R t * cos y \/ Q2R t * cos y < Q2R t * C) as [Ht | Ht] by lra.
+  - lra.
+  - (* then t < 0, impossible since S >= 0 and C > 0 force t >= 0 *)
+    assert (0 <= Q2R t) by (apply (Rmult_le_reg_r C); [lra | nra]).
+    nra.
+Qed.
