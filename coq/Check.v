@@ -1,9 +1,10 @@
 (** * A checker of [Spec.min_angle_theorem], written in Gallina and proven sound.
 
     [check] derives every output triangle from the configurations itself (stencil, sign
-    patterns, warp edges), computes its three segments from alpha in exact [Q], and tests
-    the 8 corners of its box of positions: [cross > 0] and [cross - t dot >= 0] at each
-    vertex.  Triangles met before are looked up in a table (a [PositiveMap] keyed by an
+    patterns, warp edges), computes its three segments from alpha exactly, in integers on
+    a common denominator of the triangle's data (no [Q] arithmetic, no [gcd]), and tests
+    the corners of its box of positions (8, fewer when a vertex is fixed): [cross > 0] and
+    [cross - t dot >= 0] at each vertex.  Triangles met before are looked up in a table (a [PositiveMap] keyed by an
     encoding of the triangle, compared exactly after the look-up), so each distinct
     triangle is computed once.  [check_sound] proves that [check = true] and
     [tan theta <= t] give the theorem, using:
@@ -116,9 +117,6 @@ Definition push_kind (v : vertex_kind) (acc : positive) : positive :=
   | OnEdge p q => push_pt q (push_pt p (xI acc))
   end.
 
-Definition key (tri : triangle) : positive :=
-  let '(a, b, c) := tri in push_kind c (push_kind b (push_kind a xH)).
-
 Definition q_eqb (a b : Q) : bool := Z.eqb (Qnum a) (Qnum b) && Pos.eqb (Qden a) (Qden b).
 Definition pt_eqb (a b : qpoint) : bool := q_eqb (fst a) (fst b) && q_eqb (snd a) (snd b).
 Definition kind_eqb (v w : vertex_kind) : bool :=
@@ -133,10 +131,12 @@ Definition tri_eqb (x y : triangle) : bool :=
 
 Definition table : Type := PositiveMap.t triangle.
 
-Definition step (alpha t : Q) (st : table * bool) (tri : triangle) : table * bool :=
+(** One triangle with the key to look it up under (any key is sound: a hit counts only
+    when the stored triangle is equal). *)
+Definition step (alpha t : Q) (st : table * bool) (kt : positive * triangle) : table * bool :=
   let '(m, ok) := st in
+  let '(k, tri) := kt in
   if ok then
-    let k := key tri in
     match PositiveMap.find k m with
     | Some old => if tri_eqb tri old then (m, true) else (m, check_triangle alpha t tri)
     | None => if check_triangle alpha t tri then (PositiveMap.add k tri m, true)
@@ -169,6 +169,16 @@ Definition product (x : slots3) : list triangle :=
   let '(a, b, c) := x in
   flat_map (fun va => flat_map (fun vb => map (fun vc => (va, vb, vc))
     (slot_kinds c)) (slot_kinds b)) (slot_kinds a).
+
+(** The same triangles, each with its key (the codes of its three vertices, [push_kind]),
+    built vertex by vertex so that the part of the key for the first two vertices is
+    computed once for all third vertices. *)
+Definition productk (x : slots3) : list (positive * triangle) :=
+  let '(a, b, c) := x in
+  flat_map (fun va => let ka := push_kind va xH in
+    flat_map (fun vb => let kb := push_kind vb ka in
+      map (fun vc => (push_kind vc kb, (va, vb, vc))) (slot_kinds c)) (slot_kinds b))
+    (slot_kinds a).
 
 Definition slots (keep_all_zero : bool) (c : config) : list slots3 :=
   flat_map (fun s => map (fun '(ra, rb, rc) => (slot_of c s ra, slot_of c s rb, slot_of c s rc))
@@ -205,7 +215,7 @@ Definition slots_eqb (x y : slots3) : bool :=
 Definition state : Type := (PositiveMap.t slots3 * table * bool)%type.
 
 Definition fresh (alpha t : Q) (m1 : PositiveMap.t slots3) (m2 : table) (x : slots3) : state :=
-  let '(m2', ok) := fold_left (step alpha t) (product x) (m2, true) in
+  let '(m2', ok) := fold_left (step alpha t) (productk x) (m2, true) in
   if ok then (PositiveMap.add (skey x) x m1, m2', true) else (m1, m2', false).
 
 Definition step2 (alpha t : Q) (st : state) (x : slots3) : state :=
@@ -259,18 +269,18 @@ Qed.
 Definition table_ok (alpha t : Q) (m : table) : Prop :=
   forall k tri, PositiveMap.find k m = Some tri -> check_triangle alpha t tri = true.
 
-Lemma step_ok alpha t m ok tri :
+Lemma step_ok alpha t m ok k tri :
   table_ok alpha t m ->
-  table_ok alpha t (fst (step alpha t (m, ok) tri)) /\
-  (snd (step alpha t (m, ok) tri) = true -> ok = true /\ check_triangle alpha t tri = true).
+  table_ok alpha t (fst (step alpha t (m, ok) (k, tri))) /\
+  (snd (step alpha t (m, ok) (k, tri)) = true -> ok = true /\ check_triangle alpha t tri = true).
 Proof.
   intros Hm; unfold step.
   destruct ok; [| simpl; split; [exact Hm | discriminate]].
-  destruct (PositiveMap.find (key tri) m) as [old |] eqn:Hf.
+  destruct (PositiveMap.find k m) as [old |] eqn:Hf.
   - destruct (tri_eqb tri old) eqn:He; simpl; split; auto.
     intros _; split; auto; rewrite (tri_eqb_eq _ _ He); exact (Hm _ _ Hf).
   - destruct (check_triangle alpha t tri) eqn:Hc; simpl; split; try discriminate; auto.
-    intros k x; destruct (Pos.eq_dec k (key tri)) as [-> | Hne].
+    intros k' x; destruct (Pos.eq_dec k' k) as [-> | Hne].
     + rewrite PositiveMap.gss; intros [= <-]; exact Hc.
     + rewrite PositiveMap.gso by exact Hne; apply Hm.
 Qed.
@@ -279,15 +289,26 @@ Lemma fold_step_ok alpha t l : forall m ok,
   table_ok alpha t m ->
   table_ok alpha t (fst (fold_left (step alpha t) l (m, ok))) /\
   (snd (fold_left (step alpha t) l (m, ok)) = true ->
-   ok = true /\ forall tri, In tri l -> check_triangle alpha t tri = true).
+   ok = true /\ forall k tri, In (k, tri) l -> check_triangle alpha t tri = true).
 Proof.
-  induction l as [| x l IH]; intros m ok Hm; cbn [fold_left].
+  induction l as [| [k x] l IH]; intros m ok Hm; cbn [fold_left].
   - split; [exact Hm | simpl; intros ->; split; [reflexivity | contradiction]].
-  - destruct (step_ok alpha t m ok x Hm) as [Hm' Hs].
-    destruct (step alpha t (m, ok) x) as [m' ok'] eqn:E; simpl in Hm', Hs.
+  - destruct (step_ok alpha t m ok k x Hm) as [Hm' Hs].
+    destruct (step alpha t (m, ok) (k, x)) as [m' ok'] eqn:E; simpl in Hm', Hs.
     destruct (IH m' ok' Hm') as [H1 H2]; split; [exact H1 |].
     intros H; destruct (H2 H) as [-> Hall]; destruct (Hs eq_refl) as [-> Hx].
-    split; [reflexivity | intros tri [<- | Hin]; auto].
+    split; [reflexivity | intros k' tri [[= <- <-] | Hin]; eauto].
+Qed.
+
+Lemma productk_in x tri : In tri (product x) -> exists k, In (k, tri) (productk x).
+Proof.
+  destruct x as [[a b] c]; unfold product, productk; intros H.
+  apply in_flat_map in H; destruct H as [va [Ha H]].
+  apply in_flat_map in H; destruct H as [vb [Hb H]].
+  apply in_map_iff in H; destruct H as [vc [<- Hc]].
+  eexists; apply in_flat_map; exists va; split; [exact Ha |].
+  apply in_flat_map; exists vb; split; [exact Hb |].
+  apply in_map_iff; exists vc; split; [reflexivity | exact Hc].
 Qed.
 
 Lemma pts_eqb_eq l l' : pts_eqb l l' = true -> l = l'.
@@ -324,10 +345,13 @@ Lemma fresh_ok alpha t m1 m2 x :
    forall tri, In tri (product x) -> check_triangle alpha t tri = true).
 Proof.
   intros [H1 H2]; unfold fresh; simpl in H1, H2.
-  destruct (fold_step_ok alpha t (product x) m2 true H2) as [H2' Hs].
-  destruct (fold_left (step alpha t) (product x) (m2, true)) as [m2' ok] eqn:E.
+  destruct (fold_step_ok alpha t (productk x) m2 true H2) as [H2' Hs].
+  destruct (fold_left (step alpha t) (productk x) (m2, true)) as [m2' ok] eqn:E.
   simpl in H2', Hs; destruct ok; simpl.
-  - destruct (Hs eq_refl) as [_ Hall]; split; [split; [| exact H2'] | exact (fun _ => Hall)].
+  - destruct (Hs eq_refl) as [_ Hallk].
+    assert (Hall : forall tri, In tri (product x) -> check_triangle alpha t tri = true)
+      by (intros tri Hin; destruct (productk_in x tri Hin) as [k Hk]; exact (Hallk k tri Hk)).
+    split; [split; [| exact H2'] | exact (fun _ => Hall)].
     unfold slots_ok; cbn [fst]; intros k y.
     destruct (Pos.eq_dec k (skey x)) as [-> | Hne].
     + rewrite PositiveMap.gss; intros [= <-]; exact Hall.
