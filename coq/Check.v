@@ -1,12 +1,15 @@
 (** * A checker of [Spec.min_angle_theorem], written in Gallina and proven sound.
 
-    [check] derives every output triangle from the configurations itself (stencil, sign
-    patterns, warp edges), computes its three segments from alpha exactly, in integers on
-    a common denominator of the triangle's data (no [Q] arithmetic, no [gcd]), and tests
-    the corners of its box of positions (8, fewer when a vertex is fixed): [cross > 0] and
-    [cross - t dot >= 0] at each vertex.  Triangles met before are looked up in a table (a [PositiveMap] keyed by an
-    encoding of the triangle, compared exactly after the look-up), so each distinct
-    triangle is computed once.  [check_sound] proves that [check = true] and
+    [check] checks the certificate's case list as written: each listed case's segments
+    are the ones alpha gives, and its corners pass the test: computed exactly, in
+    integers on a common denominator of the triangle's data (no [Q] arithmetic, no
+    [gcd]), at the corners of its box of positions (8, fewer when a vertex is fixed),
+    [cross > 0] and [cross - t dot >= 0] at each vertex.  Then it derives every output
+    triangle of every configuration itself (stencil, sign patterns, warp edges) and looks
+    it up in a table built once from the listed cases under their three rotations (a
+    [PositiveMap] keyed by an encoding of two vertices, then of the third, compared
+    exactly after the look-up): a triangle not listed makes [check] false.  [check_sound]
+    proves that [check = true] and
     [tan theta <= t] give the theorem, using:
     - the endpoint lemma, proven once for all triangles ([concave1], [box]): along each
       segment parameter, [cross] is affine and [cross - t dot] is a polynomial of degree
@@ -126,28 +129,92 @@ Definition kind_eqb (v w : vertex_kind) : bool :=
   | OnEdge p q, OnEdge r s => pt_eqb p r && pt_eqb q s
   | _, _ => false
   end.
-Definition tri_eqb (x y : triangle) : bool :=
-  let '(a, b, c) := x in let '(d, e, f) := y in kind_eqb a d && kind_eqb b e && kind_eqb c f.
+(** ** The certificate's case list
 
-Definition table : Type := PositiveMap.t triangle.
+    Each case as the certificate writes it: three vertices, each its kind (fixed at
+    [p]; warped from [p] along [e]; a cut point of the edge from [p] to [q]) and the two
+    ends [s0], [s1] of its segment, as in the JSON. *)
+Inductive lvertex :=
+  | LFixed (p s0 s1 : qpoint)
+  | LWarp (p e s0 s1 : qpoint)
+  | LCut (p q s0 s1 : qpoint).
 
-(** One triangle with the key to look it up under (any key is sound: a hit counts only
-    when the stored triangle is equal). *)
-Definition step (alpha t : Q) (st : table * bool) (kt : positive * triangle) : table * bool :=
-  let '(m, ok) := st in
-  let '(k, tri) := kt in
-  if ok then
-    match PositiveMap.find k m with
-    | Some old => if tri_eqb tri old then (m, true) else (m, check_triangle alpha t tri)
-    | None => if check_triangle alpha t tri then (PositiveMap.add k tri m, true)
-              else (m, false)
-    end
-  else (m, false).
+Definition lcase : Type := (lvertex * lvertex * lvertex)%type.
+
+Definition lkind (v : lvertex) : vertex_kind :=
+  match v with
+  | LFixed p _ _ => Fixed p
+  | LWarp p e _ _ => Warp p e
+  | LCut p q _ _ => OnEdge p q
+  end.
+
+Definition lsegment (v : lvertex) : qpoint * qpoint :=
+  match v with LFixed _ s0 s1 | LWarp _ _ s0 s1 | LCut _ _ s0 s1 => (s0, s1) end.
+
+(** The segment alpha gives a vertex (as [Spec.position] at 0 and 1): [p, p] when fixed,
+    [p, p + alpha e] when warped, [p + alpha (q - p), p + (1 - alpha) (q - p)] for a
+    cut point. *)
+Definition qsegment (alpha : Q) (v : vertex_kind) : qpoint * qpoint :=
+  match v with
+  | Fixed p => (p, p)
+  | Warp p e => (p, ((fst p + alpha * fst e)%Q, (snd p + alpha * snd e)%Q))
+  | OnEdge p q =>
+      let dx := (fst q - fst p)%Q in let dy := (snd q - snd p)%Q in
+      (((fst p + alpha * dx)%Q, (snd p + alpha * dy)%Q),
+       ((fst p + (1 - alpha) * dx)%Q, (snd p + (1 - alpha) * dy)%Q))
+  end.
+
+Definition qpt_eqb (a b : qpoint) : bool := Qeq_bool (fst a) (fst b) && Qeq_bool (snd a) (snd b).
+
+(** The listed segment is the one alpha gives (equal as rationals). *)
+Definition segment_ok (alpha : Q) (v : lvertex) : bool :=
+  let '(a0, a1) := qsegment alpha (lkind v) in
+  let '(b0, b1) := lsegment v in qpt_eqb a0 b0 && qpt_eqb a1 b1.
+
+Definition case_tri (k : lcase) : triangle :=
+  let '(a, b, c) := k in (lkind a, lkind b, lkind c).
+
+(** A listed case: its three segments are alpha's, and its corners pass the test. *)
+Definition case_ok (alpha t : Q) (k : lcase) : bool :=
+  let '(a, b, c) := k in
+  segment_ok alpha a && segment_ok alpha b && segment_ok alpha c
+  && check_triangle alpha t (case_tri k).
+
+Definition rot (tri : triangle) : triangle := let '(a, b, c) := tri in (b, c, a).
+
+(** The table of the listed cases, each under its three rotations (the certificate lists
+    a case in one rotation, the stencil may give it in another), built once: keyed by an
+    encoding of the first two vertices ([push_kind], a prefix code), each entry holds
+    those two vertices and a second map from the code of the third vertex to it.  Any
+    keys are sound: a hit counts only when the stored vertices are equal to the ones
+    looked up. *)
+Definition ctable : Type :=
+  PositiveMap.t (vertex_kind * vertex_kind * PositiveMap.t vertex_kind).
+
+Definition key2 (a b : vertex_kind) : positive := push_kind b (push_kind a xH).
+
+Definition add3 (m : ctable) (tri : triangle) : ctable :=
+  let '(a, b, c) := tri in
+  let k := key2 a b in
+  let one := PositiveMap.add (push_kind c xH) c (PositiveMap.empty vertex_kind) in
+  match PositiveMap.find k m with
+  | Some (a', b', inner) =>
+      if kind_eqb a a' && kind_eqb b b'
+      then PositiveMap.add k (a', b', PositiveMap.add (push_kind c xH) c inner) m
+      else PositiveMap.add k (a, b, one) m
+  | None => PositiveMap.add k (a, b, one) m
+  end.
+
+Definition add_case (m : ctable) (k : lcase) : ctable :=
+  let tri := case_tri k in add3 (add3 (add3 m tri) (rot tri)) (rot (rot tri)).
+
+Definition case_table (cases : list lcase) : ctable :=
+  fold_left add_case cases (PositiveMap.empty _).
 
 (** A second table, one level up: the output triangles of one stencil triangle of one
     configuration and pattern are the product of the choices of its three vertices (a
     [slot] each: fixed, warped along one of a list of edges, or a cut point), and many
-    configurations share that product; it is checked once. *)
+    configurations share that product; it is looked up once. *)
 Inductive slot := SFixed (p : qpoint) | SWarp (p : qpoint) (es : list qpoint) | SEdge (p q : qpoint).
 
 Definition slot_of (c : config) (s : signs) (r : point_ref) : slot :=
@@ -169,16 +236,6 @@ Definition product (x : slots3) : list triangle :=
   let '(a, b, c) := x in
   flat_map (fun va => flat_map (fun vb => map (fun vc => (va, vb, vc))
     (slot_kinds c)) (slot_kinds b)) (slot_kinds a).
-
-(** The same triangles, each with its key (the codes of its three vertices, [push_kind]),
-    built vertex by vertex so that the part of the key for the first two vertices is
-    computed once for all third vertices. *)
-Definition productk (x : slots3) : list (positive * triangle) :=
-  let '(a, b, c) := x in
-  flat_map (fun va => let ka := push_kind va xH in
-    flat_map (fun vb => let kb := push_kind vb ka in
-      map (fun vc => (push_kind vc kb, (va, vb, vc))) (slot_kinds c)) (slot_kinds b))
-    (slot_kinds a).
 
 Definition slots (keep_all_zero : bool) (c : config) : list slots3 :=
   flat_map (fun s => map (fun '(ra, rb, rc) => (slot_of c s ra, slot_of c s rb, slot_of c s rc))
@@ -212,31 +269,51 @@ Definition slot_eqb (x y : slot) : bool :=
 Definition slots_eqb (x y : slots3) : bool :=
   let '(a, b, c) := x in let '(d, e, f) := y in slot_eqb a d && slot_eqb b e && slot_eqb c f.
 
-Definition state : Type := (PositiveMap.t slots3 * table * bool)%type.
+(** Every triangle of the product of [x] is in the case table: one look-up of the first
+    two vertices, then one in its second map per third vertex (their codes computed once
+    per product). *)
+Definition covered (m : ctable) (x : slots3) : bool :=
+  let '(a, b, c) := x in
+  let kc := map (fun vc => (push_kind vc xH, vc)) (slot_kinds c) in
+  forallb (fun va => let ka := push_kind va xH in
+    forallb (fun vb =>
+      match PositiveMap.find (push_kind vb ka) m with
+      | Some (a', b', inner) =>
+          kind_eqb va a' && kind_eqb vb b' &&
+          forallb (fun kv => match PositiveMap.find (fst kv) inner with
+                             | Some c' => kind_eqb (snd kv) c'
+                             | None => false
+                             end) kc
+      | None => false
+      end) (slot_kinds b)) (slot_kinds a).
 
-Definition fresh (alpha t : Q) (m1 : PositiveMap.t slots3) (m2 : table) (x : slots3) : state :=
-  let '(m2', ok) := fold_left (step alpha t) (productk x) (m2, true) in
-  if ok then (PositiveMap.add (skey x) x m1, m2', true) else (m1, m2', false).
+Definition state : Type := (PositiveMap.t slots3 * bool)%type.
 
-Definition step2 (alpha t : Q) (st : state) (x : slots3) : state :=
-  let '(m1, m2, ok) := st in
+Definition fresh (m : ctable) (m1 : PositiveMap.t slots3) (x : slots3) : state :=
+  if covered m x then (PositiveMap.add (skey x) x m1, true) else (m1, false).
+
+Definition step2 (m : ctable) (st : state) (x : slots3) : state :=
+  let '(m1, ok) := st in
   if ok then
     match PositiveMap.find (skey x) m1 with
-    | Some old => if slots_eqb x old then st else fresh alpha t m1 m2 x
-    | None => fresh alpha t m1 m2 x
+    | Some old => if slots_eqb x old then st else fresh m m1 x
+    | None => fresh m m1 x
     end
   else st.
 
-Definition check_all (keep_all_zero : bool) (alpha t : Q) (configurations : list config)
+(** Every output triangle of every configuration is in the case table [m]. *)
+Definition cover_all (keep_all_zero : bool) (m : ctable) (configurations : list config)
     : bool :=
-  snd (fold_left (fun st c => fold_left (step2 alpha t) (slots keep_all_zero c) st)
-         configurations (PositiveMap.empty slots3, PositiveMap.empty triangle, true)).
+  snd (fold_left (fun st c => fold_left (step2 m) (slots keep_all_zero c) st)
+         configurations (PositiveMap.empty slots3, true)).
 
-(** The whole check: 0 < theta < 90 degrees, t >= 0, and every derived triangle. *)
+(** The whole check: 0 < theta < 90 degrees, t >= 0, every listed case (its segments and
+    its corners), and every output triangle derived from every configuration is a listed
+    case under one of its rotations. *)
 Definition check (keep_all_zero : bool) (alpha theta t : Q) (configurations : list config)
-    : bool :=
-  qlt 0 theta && qlt theta 90 && Qle_bool 0 t && check_all keep_all_zero alpha t configurations.
-
+    (cases : list lcase) : bool :=
+  qlt 0 theta && qlt theta 90 && Qle_bool 0 t && forallb (case_ok alpha t) cases &&
+  cover_all keep_all_zero (case_table cases) configurations.
 (** ** Soundness of the table *)
 
 Lemma q_eqb_eq a b : q_eqb a b = true -> a = b.
@@ -259,56 +336,71 @@ Proof.
     subst; reflexivity.
 Qed.
 
-Lemma tri_eqb_eq x y : tri_eqb x y = true -> x = y.
+(** The tables hold only triangles with the property [P]. *)
+Definition ctable_ok (P : triangle -> Prop) (m : ctable) : Prop :=
+  forall k a b inner, PositiveMap.find k m = Some (a, b, inner) ->
+  forall kc c, PositiveMap.find kc inner = Some c -> P (a, b, c).
+
+Lemma add3_ok P m tri : ctable_ok P m -> P tri -> ctable_ok P (add3 m tri).
 Proof.
-  destruct x as [[a b] c], y as [[d e] f]; simpl; rewrite !andb_true_iff.
-  intros [[H1 H2] H3].
-  now rewrite (kind_eqb_eq _ _ H1), (kind_eqb_eq _ _ H2), (kind_eqb_eq _ _ H3).
+  destruct tri as [[a b] c]; intros Hm Hp; unfold add3.
+  assert (One : forall kc c', PositiveMap.find kc
+            (PositiveMap.add (push_kind c xH) c (PositiveMap.empty vertex_kind)) = Some c' ->
+            c' = c).
+  { intros kc c'; destruct (Pos.eq_dec kc (push_kind c xH)) as [-> | Hne].
+    - rewrite PositiveMap.gss; congruence.
+    - rewrite PositiveMap.gso, PositiveMap.gempty by exact Hne; discriminate. }
+  assert (Fresh : ctable_ok P (PositiveMap.add (key2 a b) (a, b,
+            PositiveMap.add (push_kind c xH) c (PositiveMap.empty vertex_kind)) m)).
+  { intros k a0 b0 i0 Hk kc c0 Hc; destruct (Pos.eq_dec k (key2 a b)) as [-> | Hne].
+    - rewrite PositiveMap.gss in Hk; injection Hk as <- <- <-.
+      rewrite (One _ _ Hc); exact Hp.
+    - rewrite PositiveMap.gso in Hk by exact Hne; exact (Hm _ _ _ _ Hk _ _ Hc). }
+  destruct (PositiveMap.find (key2 a b) m) as [[[a' b'] inner] |] eqn:Hf; [| exact Fresh].
+  destruct (kind_eqb a a' && kind_eqb b b') eqn:He; [| exact Fresh].
+  rewrite andb_true_iff in He; destruct He as [E1 E2].
+  apply kind_eqb_eq in E1; apply kind_eqb_eq in E2; subst a' b'.
+  intros k a0 b0 i0 Hk kc c0 Hc; destruct (Pos.eq_dec k (key2 a b)) as [-> | Hne].
+  - rewrite PositiveMap.gss in Hk; injection Hk as <- <- <-.
+    destruct (Pos.eq_dec kc (push_kind c xH)) as [-> | Hne'].
+    + rewrite PositiveMap.gss in Hc; injection Hc as <-; exact Hp.
+    + rewrite PositiveMap.gso in Hc by exact Hne'; exact (Hm _ _ _ _ Hf _ _ Hc).
+  - rewrite PositiveMap.gso in Hk by exact Hne; exact (Hm _ _ _ _ Hk _ _ Hc).
 Qed.
 
-Definition table_ok (alpha t : Q) (m : table) : Prop :=
-  forall k tri, PositiveMap.find k m = Some tri -> check_triangle alpha t tri = true.
-
-Lemma step_ok alpha t m ok k tri :
-  table_ok alpha t m ->
-  table_ok alpha t (fst (step alpha t (m, ok) (k, tri))) /\
-  (snd (step alpha t (m, ok) (k, tri)) = true -> ok = true /\ check_triangle alpha t tri = true).
+Lemma case_table_ok P cases :
+  (forall k, In k cases -> P (case_tri k) /\ P (rot (case_tri k)) /\
+                           P (rot (rot (case_tri k)))) ->
+  ctable_ok P (case_table cases).
 Proof.
-  intros Hm; unfold step.
-  destruct ok; [| simpl; split; [exact Hm | discriminate]].
-  destruct (PositiveMap.find k m) as [old |] eqn:Hf.
-  - destruct (tri_eqb tri old) eqn:He; simpl; split; auto.
-    intros _; split; auto; rewrite (tri_eqb_eq _ _ He); exact (Hm _ _ Hf).
-  - destruct (check_triangle alpha t tri) eqn:Hc; simpl; split; try discriminate; auto.
-    intros k' x; destruct (Pos.eq_dec k' k) as [-> | Hne].
-    + rewrite PositiveMap.gss; intros [= <-]; exact Hc.
-    + rewrite PositiveMap.gso by exact Hne; apply Hm.
+  intros H; unfold case_table.
+  assert (H0 : ctable_ok P (PositiveMap.empty _))
+    by (intros k a b i Hk; rewrite PositiveMap.gempty in Hk; discriminate).
+  revert H0; generalize (PositiveMap.empty (vertex_kind * vertex_kind * PositiveMap.t vertex_kind)).
+  induction cases as [| k cases IH]; intros m Hm; cbn [fold_left]; [exact Hm |].
+  apply IH; [intros k' Hk'; apply H; right; exact Hk' |].
+  destruct (H k (or_introl eq_refl)) as [H1 [H2 H3]].
+  unfold add_case; apply add3_ok; [apply add3_ok; [apply add3_ok |] |]; assumption.
 Qed.
 
-Lemma fold_step_ok alpha t l : forall m ok,
-  table_ok alpha t m ->
-  table_ok alpha t (fst (fold_left (step alpha t) l (m, ok))) /\
-  (snd (fold_left (step alpha t) l (m, ok)) = true ->
-   ok = true /\ forall k tri, In (k, tri) l -> check_triangle alpha t tri = true).
+Lemma covered_ok P m x : ctable_ok P m -> covered m x = true ->
+  forall tri, In tri (product x) -> P tri.
 Proof.
-  induction l as [| [k x] l IH]; intros m ok Hm; cbn [fold_left].
-  - split; [exact Hm | simpl; intros ->; split; [reflexivity | contradiction]].
-  - destruct (step_ok alpha t m ok k x Hm) as [Hm' Hs].
-    destruct (step alpha t (m, ok) (k, x)) as [m' ok'] eqn:E; simpl in Hm', Hs.
-    destruct (IH m' ok' Hm') as [H1 H2]; split; [exact H1 |].
-    intros H; destruct (H2 H) as [-> Hall]; destruct (Hs eq_refl) as [-> Hx].
-    split; [reflexivity | intros k' tri [[= <- <-] | Hin]; eauto].
-Qed.
-
-Lemma productk_in x tri : In tri (product x) -> exists k, In (k, tri) (productk x).
-Proof.
-  destruct x as [[a b] c]; unfold product, productk; intros H.
-  apply in_flat_map in H; destruct H as [va [Ha H]].
-  apply in_flat_map in H; destruct H as [vb [Hb H]].
-  apply in_map_iff in H; destruct H as [vc [<- Hc]].
-  eexists; apply in_flat_map; exists va; split; [exact Ha |].
-  apply in_flat_map; exists vb; split; [exact Hb |].
-  apply in_map_iff; exists vc; split; [reflexivity | exact Hc].
+  destruct x as [[a b] c]; unfold covered, product; intros Hm H tri Hin.
+  apply in_flat_map in Hin; destruct Hin as [va [Ha Hin]].
+  apply in_flat_map in Hin; destruct Hin as [vb [Hb Hin]].
+  apply in_map_iff in Hin; destruct Hin as [vc [<- Hc]].
+  rewrite forallb_forall in H; specialize (H va Ha); cbv beta zeta in H.
+  rewrite forallb_forall in H; specialize (H vb Hb); cbv beta in H.
+  destruct (PositiveMap.find (push_kind vb (push_kind va xH)) m) as [[[a' b'] inner] |]
+    eqn:Hf; [| discriminate].
+  rewrite !andb_true_iff in H; destruct H as [[E1 E2] H].
+  apply kind_eqb_eq in E1; apply kind_eqb_eq in E2; subst a' b'.
+  rewrite forallb_forall in H.
+  specialize (H (push_kind vc xH, vc) (in_map (fun vc => (push_kind vc xH, vc)) _ _ Hc)).
+  cbn [fst snd] in H.
+  destruct (PositiveMap.find (push_kind vc xH) inner) as [c' |] eqn:Hg; [| discriminate].
+  apply kind_eqb_eq in H; subst c'; exact (Hm _ _ _ _ Hf _ _ Hg).
 Qed.
 
 Lemma pts_eqb_eq l l' : pts_eqb l l' = true -> l = l'.
@@ -331,86 +423,73 @@ Proof.
   intros [[H1 H2] H3]; now rewrite (E _ _ H1), (E _ _ H2), (E _ _ H3).
 Qed.
 
-Definition slots_ok (alpha t : Q) (m : PositiveMap.t slots3) : Prop :=
-  forall k x, PositiveMap.find k m = Some x ->
-  forall tri, In tri (product x) -> check_triangle alpha t tri = true.
+Definition slots_ok (P : triangle -> Prop) (m1 : PositiveMap.t slots3) : Prop :=
+  forall k x, PositiveMap.find k m1 = Some x -> forall tri, In tri (product x) -> P tri.
 
-Definition inv (alpha t : Q) (st : state) : Prop :=
-  slots_ok alpha t (fst (fst st)) /\ table_ok alpha t (snd (fst st)).
-
-Lemma fresh_ok alpha t m1 m2 x :
-  inv alpha t (m1, m2, true) ->
-  inv alpha t (fresh alpha t m1 m2 x) /\
-  (snd (fresh alpha t m1 m2 x) = true ->
-   forall tri, In tri (product x) -> check_triangle alpha t tri = true).
+Lemma fresh_ok P m m1 x :
+  ctable_ok P m -> slots_ok P m1 ->
+  slots_ok P (fst (fresh m m1 x)) /\
+  (snd (fresh m m1 x) = true -> forall tri, In tri (product x) -> P tri).
 Proof.
-  intros [H1 H2]; unfold fresh; simpl in H1, H2.
-  destruct (fold_step_ok alpha t (productk x) m2 true H2) as [H2' Hs].
-  destruct (fold_left (step alpha t) (productk x) (m2, true)) as [m2' ok] eqn:E.
-  simpl in H2', Hs; destruct ok; simpl.
-  - destruct (Hs eq_refl) as [_ Hallk].
-    assert (Hall : forall tri, In tri (product x) -> check_triangle alpha t tri = true)
-      by (intros tri Hin; destruct (productk_in x tri Hin) as [k Hk]; exact (Hallk k tri Hk)).
-    split; [split; [| exact H2'] | exact (fun _ => Hall)].
-    unfold slots_ok; cbn [fst]; intros k y.
-    destruct (Pos.eq_dec k (skey x)) as [-> | Hne].
-    + rewrite PositiveMap.gss; intros [= <-]; exact Hall.
-    + rewrite PositiveMap.gso by exact Hne; apply H1.
-  - split; [split; [exact H1 | exact H2'] | discriminate].
+  intros Hm H1; unfold fresh.
+  destruct (covered m x) eqn:Hc; cbn [fst snd]; [| split; [exact H1 | discriminate]].
+  pose proof (covered_ok P m x Hm Hc) as Hall.
+  split; [| exact (fun _ => Hall)].
+  intros k y; destruct (Pos.eq_dec k (skey x)) as [-> | Hne].
+  - rewrite PositiveMap.gss; intros [= <-]; exact Hall.
+  - rewrite PositiveMap.gso by exact Hne; apply H1.
 Qed.
 
-Lemma step2_ok alpha t st x :
-  inv alpha t st ->
-  inv alpha t (step2 alpha t st x) /\
-  (snd (step2 alpha t st x) = true ->
-   snd st = true /\ forall tri, In tri (product x) -> check_triangle alpha t tri = true).
+Lemma step2_ok P m st x :
+  ctable_ok P m -> slots_ok P (fst st) ->
+  slots_ok P (fst (step2 m st x)) /\
+  (snd (step2 m st x) = true ->
+   snd st = true /\ forall tri, In tri (product x) -> P tri).
 Proof.
-  destruct st as [[m1 m2] ok]; intros Hi; unfold step2.
-  destruct ok; [| split; [exact Hi | simpl; discriminate]].
+  destruct st as [m1 ok]; intros Hm Hi; unfold step2; cbn [fst snd] in *.
+  destruct ok; [| split; [exact Hi | discriminate]].
   destruct (PositiveMap.find (skey x) m1) as [old |] eqn:Hf.
   - destruct (slots_eqb x old) eqn:He.
     + split; [exact Hi | intros _; split; [reflexivity |]].
-      rewrite (slots_eqb_eq _ _ He); exact (proj1 Hi _ _ Hf).
-    + destruct (fresh_ok alpha t m1 m2 x Hi) as [A B]; split; [exact A | auto].
-  - destruct (fresh_ok alpha t m1 m2 x Hi) as [A B]; split; [exact A | auto].
+      rewrite (slots_eqb_eq _ _ He); exact (Hi _ _ Hf).
+    + destruct (fresh_ok P m m1 x Hm Hi) as [A B]; split; [exact A | auto].
+  - destruct (fresh_ok P m m1 x Hm Hi) as [A B]; split; [exact A | auto].
 Qed.
 
-Lemma fold_step2_ok alpha t l : forall st,
-  inv alpha t st ->
-  inv alpha t (fold_left (step2 alpha t) l st) /\
-  (snd (fold_left (step2 alpha t) l st) = true ->
-   snd st = true /\ forall x, In x l -> forall tri, In tri (product x) ->
-   check_triangle alpha t tri = true).
+Lemma fold_step2_ok P m l : forall st,
+  ctable_ok P m -> slots_ok P (fst st) ->
+  slots_ok P (fst (fold_left (step2 m) l st)) /\
+  (snd (fold_left (step2 m) l st) = true ->
+   snd st = true /\ forall x, In x l -> forall tri, In tri (product x) -> P tri).
 Proof.
-  induction l as [| x l IH]; intros st Hi; cbn [fold_left].
+  induction l as [| x l IH]; intros st Hm Hi; cbn [fold_left].
   - split; [exact Hi | intros H; split; [exact H | contradiction]].
-  - destruct (step2_ok alpha t st x Hi) as [Hi' Hs].
-    destruct (IH _ Hi') as [H1 H2]; split; [exact H1 |].
+  - destruct (step2_ok P m st x Hm Hi) as [Hi' Hs].
+    destruct (IH _ Hm Hi') as [H1 H2]; split; [exact H1 |].
     intros H; destruct (H2 H) as [Hok Hall]; destruct (Hs Hok) as [Hok0 Hx].
     split; [exact Hok0 | intros y [<- | Hin]; [exact Hx | exact (Hall y Hin)]].
 Qed.
 
-Lemma fold_configs_ok keep alpha t cs : forall st,
-  inv alpha t st ->
-  snd (fold_left (fun st c => fold_left (step2 alpha t) (slots keep c) st) cs st) = true ->
-  forall c x tri, In c cs -> In x (slots keep c) -> In tri (product x) ->
-  check_triangle alpha t tri = true.
+Lemma fold_false m l m1 : fold_left (step2 m) l (m1, false) = (m1, false).
+Proof. revert m1; induction l as [| y l IH]; intros m1; cbn [fold_left]; [reflexivity | apply IH]. Qed.
+
+Lemma fold_configs_ok P keep m cs : forall st,
+  ctable_ok P m -> slots_ok P (fst st) ->
+  snd (fold_left (fun st c => fold_left (step2 m) (slots keep c) st) cs st) = true ->
+  forall c x tri, In c cs -> In x (slots keep c) -> In tri (product x) -> P tri.
 Proof.
-  induction cs as [| c cs IH]; intros st Hi H c' x tri Hc Hx Htri;
+  induction cs as [| c cs IH]; intros st Hm Hi H c' x tri Hc Hx Htri;
     cbn [fold_left In] in *; [contradiction |].
-  destruct (fold_step2_ok alpha t (slots keep c) st Hi) as [Hi' Hs].
-  assert (Hok : snd (fold_left (step2 alpha t) (slots keep c) st) = true).
-  { set (st' := fold_left (step2 alpha t) (slots keep c) st) in *.
-    destruct st' as [[m1 m2] ok]; destruct ok; [reflexivity | exfalso; revert H].
-    assert (Hf : forall l m1 m2, fold_left (step2 alpha t) l (m1, m2, false) = (m1, m2, false)).
-    { intro l; induction l as [| y l IHl]; intros; cbn [fold_left]; [reflexivity |].
-      apply IHl. }
-    clear IH Hc Hx Htri Hs Hi'; generalize m1 m2; induction cs as [| d cs IHc]; intros n1 n2;
+  destruct (fold_step2_ok P m (slots keep c) st Hm Hi) as [Hi' Hs].
+  assert (Hok : snd (fold_left (step2 m) (slots keep c) st) = true).
+  { set (st' := fold_left (step2 m) (slots keep c) st) in *.
+    destruct st' as [m1 ok]; destruct ok; [reflexivity | exfalso; revert H].
+    clear IH Hc Hx Htri Hs Hi'; generalize m1; induction cs as [| d cs IHc]; intros n1;
       cbn [fold_left]; [simpl; intro E; discriminate E |].
-    rewrite Hf; apply IHc. }
+    rewrite fold_false; apply IHc. }
   destruct (Hs Hok) as [_ Hall].
   destruct Hc as [<- | Hc]; [exact (Hall _ Hx _ Htri) |].
-  exact (IH _ Hi' H c' x tri Hc Hx Htri).
+  exact (IH _ Hm Hi' H c' x tri Hc Hx Htri).
 Qed.
 
 (** ** From rationals to reals *)
@@ -805,20 +884,44 @@ Proof.
     apply (in_map (fun vc => (va, vb, vc)) _ _ Hc).
 Qed.
 
+(** The property the theorem states of one output triangle: good at every position. *)
+Definition tri_good (alpha theta : Q) (tri : triangle) : Prop :=
+  match tri with
+  | (va, vb, vc) => forall xa xb xc, 0 <= xa <= 1 -> 0 <= xb <= 1 -> 0 <= xc <= 1 ->
+      good_triangle theta (position alpha va xa) (position alpha vb xb) (position alpha vc xc)
+  end.
+
+Lemma tri_good_rot alpha theta tri : tri_good alpha theta tri -> tri_good alpha theta (rot tri).
+Proof.
+  destruct tri as [[va vb] vc]; simpl; intros H xb xc xa Ib Ic Ia.
+  destruct (H xa xb xc Ia Ib Ic) as [Hx [H1 [H2 H3]]].
+  unfold good_triangle; rewrite cross_rot; auto.
+Qed.
+
+Lemma case_ok_check alpha t k : case_ok alpha t k = true -> check_triangle alpha t (case_tri k) = true.
+Proof. destruct k as [[a b] c]; unfold case_ok; rewrite !andb_true_iff; tauto. Qed.
+
 (** The checker is sound: [check = true] and [tan theta <= t] give the theorem. *)
-Theorem check_sound keep alpha theta t configurations :
-  check keep alpha theta t configurations = true ->
+Theorem check_sound keep alpha theta t configurations cases :
+  check keep alpha theta t configurations cases = true ->
   tan (Q2R theta * PI / 180) <= Q2R t ->
   min_angle_theorem keep alpha theta configurations.
 Proof.
-  unfold check; rewrite !andb_true_iff; intros [[[H0 H90] Ht] Hall] Htan.
+  unfold check; rewrite !andb_true_iff; intros [[[[H0 H90] Ht] Hcases] Hall] Htan.
   apply Qle_bool_iff, Qle_Rle in Ht; rewrite Q2R_0 in Ht.
+  assert (Hth : 0 < Q2R theta * PI / 180 < PI / 2) by (apply theta_range; auto).
+  assert (Hgood : forall k, In k cases -> tri_good alpha theta (case_tri k)).
+  { intros k Hk; rewrite forallb_forall in Hcases; pose proof (case_ok_check _ _ _ (Hcases k Hk)) as Hc.
+    destruct (case_tri k) as [[va vb] vc]; intros xa xb xc Ia Ib Ic.
+    exact (triangle_good alpha theta t va vb vc xa xb xc Hth Htan Ht Hc Ia Ib Ic). }
+  assert (Htab : ctable_ok (tri_good alpha theta) (case_table cases)).
+  { apply case_table_ok; intros k Hk; pose proof (Hgood k Hk) as G.
+    pose proof (tri_good_rot _ _ _ G) as G1; pose proof (tri_good_rot _ _ _ G1) as G2; auto. }
   intros c Hc s Hs ra rb rc Hr va vb vc Ha Hb Hc' xa xb xc Ia Ib Ic.
-  apply (triangle_good alpha theta t); auto; [apply theta_range; auto |].
   destruct (in_slots keep c s ra rb rc va vb vc Hs Hr Ha Hb Hc') as [Hx Htri].
-  apply (fold_configs_ok keep alpha t configurations
-           (PositiveMap.empty _, PositiveMap.empty _, true) ltac:(split; intros k x;
-             simpl; rewrite PositiveMap.gempty; discriminate) Hall c _ _ Hc Hx Htri).
+  refine (fold_configs_ok (tri_good alpha theta) keep (case_table cases) configurations
+            (PositiveMap.empty _, true) Htab _ Hall c _ (va, vb, vc) Hc Hx Htri xa xb xc Ia Ib Ic).
+  intros k x Hk; cbn [fst] in Hk; rewrite PositiveMap.gempty in Hk; discriminate.
 Qed.
 
 (** No quadrilateral of the stencil falls through [split_quad] unsplit: every pattern

@@ -5,10 +5,12 @@ installs Coq first (``.ci/run``).  The translation
 (``coq/gen.py``) and the axiom filter of ``coq/run.py`` are tested without Coq.
 
 The default suite checks the default certificate (corner, drop, alpha = 0.309017) in Coq,
-and the Coq stencil against the exact checker's.  The slow tests check every committed
-certificate, and tampered copies of a *sub-certificate* (a few configurations, the
-limiting ones among them: its theorem is the same statement for fewer configurations, and
-takes seconds), each of which Coq must reject.
+the Coq stencil against the exact checker's, and a copy of a one-configuration
+*sub-certificate* with a case removed, which Coq must reject.  The slow tests check every
+committed certificate, and tampered copies of a larger sub-certificate (a few
+configurations, the limiting ones among them, and the cases they produce: its theorem is
+the same statement for fewer configurations, and takes seconds), each of which Coq must
+reject.
 """
 from __future__ import annotations
 
@@ -89,17 +91,42 @@ def test_translation_is_literal():
         assert row[0] == "Config"
         assert [points[x] for x in row[1:4]] == [gen.pt(p) for p in c["triangle"]]
         assert [lists[x] for x in row[4:]] == [[gen.pt(e) for e in es] for es in c["edges"]]
+    body = text.split("Definition cases : list lcase := [\n  ", 1)[1].split("].", 1)[0]
+    rows = [re.findall(r"(LFixed|LWarp|LCut)((?: P\d+)+)", r) for r in body.split(";\n  ")]
+    assert len(rows) == len(cert["cases"])
+    kinds = {"LFixed": ("fixed", "point"), "LWarp": ("warp", "point", "edge"),
+             "LCut": ("cut", "point", "to")}
+    for row, k in zip(rows, cert["cases"]):
+        assert len(row) == 3
+        for (kind, names), v in zip(row, k["vertices"]):
+            assert kinds[kind][0] == v["kind"]
+            assert [points[x] for x in names.split()] == [
+                gen.pt(v[key]) for key in kinds[kind][1:]] + [gen.pt(e) for e in v["segment"]]
     assert gen.q("-1/2") == "(-1 # 2)" and gen.q("3") == "(3 # 1)"
 
 
-def test_removed_case_changes_nothing():
-    """Coq derives the cases from the configurations: removing a case from the JSON
-    leaves the generated file, so the theorem and its proof obligations, unchanged."""
+def test_translation_reads_the_case_list():
+    """Removing a case or moving a case's segment end changes the generated data."""
     cert = load()
     fewer = copy.deepcopy(cert)
     del fewer["cases"][len(fewer["cases"]) // 2]
-    assert len(fewer["cases"]) == len(cert["cases"]) - 1
-    assert gen.translate(fewer, "x", "x.json") == gen.translate(cert, "x", "x.json")
+    moved = copy.deepcopy(cert)
+    moved["cases"][0]["vertices"][0]["segment"][1][0] = "1/3"
+    base = gen.translate(cert, "x", "x.json")
+    assert gen.translate(fewer, "x", "x.json").count("\n  (L") == base.count("\n  (L") - 1
+    assert gen.translate(moved, "x", "x.json") != base
+
+
+def test_translation_ignores_other_top_level_keys():
+    """A top-level key gen.py does not read (an additive key such as
+    ``upper_single_diagonal``) and another sha256 change only the header's sha256."""
+    cert = load()
+    more = copy.deepcopy(cert)
+    more["upper_single_diagonal"] = {"note": "additive"}
+    more["sha256"] = "0" * 64
+    a, b = (gen.translate(c, "x", "x.json") for c in (cert, more))
+    assert a.replace(cert["sha256"], "0" * 64) == b
+    assert a != b
 
 
 @pytest.mark.parametrize("change, message", [
@@ -107,6 +134,8 @@ def test_removed_case_changes_nothing():
     (lambda c: c["model"].update(stencil="another rule"), "stencil"),
     (lambda c: c.update(format="gradedmesh-certificate/2"), "format"),
     (lambda c: c["configurations"][0]["triangle"][0].__setitem__(0, "0.5"), "rational"),
+    (lambda c: c["cases"][0]["vertices"][0].update(kind="moved"), "case vertex"),
+    (lambda c: c["cases"][0]["vertices"].pop(), "three vertices"),
 ])
 def test_translation_refuses_other_models(change, message):
     cert = load()
@@ -174,14 +203,72 @@ def test_all_certificates_in_coq(build):
 
 # --------------------------------------------------------- tampered copies
 
-def sub_certificate() -> dict:
-    """The default certificate restricted to six configurations, three of them limiting."""
+def produced_cases(cert: dict) -> list:
+    """The cases of ``cert`` that its configurations produce (found by the exact
+    checker's claim 1), in the case list's order: a sub-certificate's own case list."""
+    parsed = check.parse(cert)
+    grid = check.Grid(parsed)
+    index = check.index_cases(parsed, grid)
+    table = {s: check.stencil(s, parsed.keep_all_zero) for s in check.PATTERNS
+             if parsed.keep_all_zero or s != (0, 0, 0)}
+    used = set().union(*(check.configuration_cases(c, table, index, grid)
+                         for c in parsed.configurations))
+    return [k for n, k in enumerate(cert["cases"]) if n in used]
+
+
+def sub_certificate(limiting: int = 3, others: int = 3) -> dict:
+    """The default certificate restricted to a few configurations (``limiting`` of the
+    limiting ones, then up to ``others`` more) and the cases they produce."""
     cert = load()
-    limiting = set(cert["bound"]["limiting_configurations"][:3])
-    keep = [c for c in cert["configurations"] if c["id"] in limiting]
-    keep += [c for c in cert["configurations"][:3] if c["id"] not in limiting]
+    chosen = set(cert["bound"]["limiting_configurations"][:limiting])
+    keep = [c for c in cert["configurations"] if c["id"] in chosen]
+    keep += [c for c in cert["configurations"][:others] if c["id"] not in chosen]
     cert["configurations"] = keep
+    cert["cases"] = produced_cases(cert)
     return cert
+
+
+def remove_case(cert):
+    """A case the configurations produce (the limiting configuration's worst) is removed."""
+    worst = cert["configurations"][0]["worst_case"]
+    cert["cases"] = [k for k in cert["cases"] if k["id"] != worst]
+
+
+def move_case_segment(cert):
+    """One end of a case's cut segment moves along its edge (alpha 3/10 there); the
+    configurations and alpha are unchanged."""
+    k = next(k for k in cert["cases"] if any(v["kind"] == "cut" for v in k["vertices"]))
+    v = next(v for v in k["vertices"] if v["kind"] == "cut")
+    p, q = ([F(x) for x in v[key]] for key in ("point", "to"))
+    v["segment"][0] = [check.fmt(p[i] + F(3, 10) * (q[i] - p[i])) for i in range(2)]
+
+
+def write_variants(base: dict, tmp_path: Path, changes) -> dict:
+    paths = {}
+    for name, change in changes:
+        cert = copy.deepcopy(base)
+        if change:
+            change(cert)
+        paths[name] = tmp_path / f"{name}.json"
+        paths[name].write_text(json.dumps(cert))
+    return paths
+
+
+def failed_line(out: str, path: Path) -> str:
+    return next(x for x in out.splitlines() if x.startswith(f"COQ FAILED {path}"))
+
+
+def test_removed_case_fails_in_coq(build, tmp_path):
+    """Coq checks the case list as written: with one case removed, a triangle of the
+    configurations is not listed, and coqc rejects lemma checked (one configuration, the
+    limiting one, and its cases; the control passes)."""
+    base = sub_certificate(limiting=1, others=0)
+    assert len(base["configurations"]) == 1 and base["cases"]
+    paths = write_variants(base, tmp_path, [("control", None), ("removed_case", remove_case)])
+    code, out = run_coq(build, *paths.values())
+    assert code == 1, out
+    assert f"COQ VERIFIED {paths['control']}" in out, out
+    assert "in lemma checked" in failed_line(out, paths["removed_case"]), out
 
 
 def tangent_above(degrees: F) -> F:
@@ -206,7 +293,7 @@ def move_segment_ends(cert):
 
 def change_edge(cert):
     """Vertex 1's first edge of a limiting configuration becomes (p2 - p1) / alpha: the
-    vertex can warp onto vertex 2, a triangle without area."""
+    vertex can warp onto vertex 2, a triangle without area (and not a listed case)."""
     c = cert["configurations"][0]
     alpha = F(cert["model"]["alpha"])
     p1, p2 = ([F(x) for x in c["triangle"][k]] for k in (1, 2))
@@ -215,25 +302,17 @@ def change_edge(cert):
 
 @pytest.mark.slow
 def test_tampered_certificates_fail_in_coq(build, tmp_path):
-    base = sub_certificate()
-    paths = {}
-    for name, change in [("control", None), ("raised_bound", raise_bound),
-                         ("raised_degrees_only", raise_degrees_only),
-                         ("moved_segment_ends", move_segment_ends),
-                         ("changed_edge", change_edge)]:
-        cert = copy.deepcopy(base)
-        if change:
-            change(cert)
-        paths[name] = tmp_path / f"{name}.json"
-        paths[name].write_text(json.dumps(cert))
+    paths = write_variants(sub_certificate(), tmp_path, [
+        ("control", None), ("raised_bound", raise_bound),
+        ("raised_degrees_only", raise_degrees_only), ("moved_segment_ends", move_segment_ends),
+        ("changed_edge", change_edge), ("removed_case", remove_case),
+        ("moved_case_segment", move_case_segment)])
     code, out = run_coq(build, *paths.values())
     print(out)
     assert code == 1, out
     assert f"COQ VERIFIED {paths['control']}" in out
-    for name in ("raised_bound", "raised_degrees_only", "moved_segment_ends", "changed_edge"):
-        assert f"COQ FAILED {paths[name]}" in out, name
-    failed = {name: next(x for x in out.splitlines() if x.startswith(f"COQ FAILED {p}"))
-              for name, p in paths.items() if name != "control"}
+    failed = {name: failed_line(out, p) for name, p in paths.items() if name != "control"}
     assert "in lemma tangent" in failed["raised_degrees_only"]
-    for name in ("raised_bound", "moved_segment_ends", "changed_edge"):
+    for name in ("raised_bound", "moved_segment_ends", "changed_edge", "removed_case",
+                 "moved_case_segment"):
         assert "in lemma checked" in failed[name], failed[name]
