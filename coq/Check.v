@@ -80,6 +80,21 @@ Definition check_zcorner (tn td : Z) (a b c : zpoint) : bool :=
   (0 <? x)%Z && (tn * zdot u v <=? y)%Z && (- (tn * zdot w u) <=? y)%Z
   && (tn * zdot v w <=? y)%Z.
 
+(** The same test with a coarser tangent [t' = tn2 / p2 >= t] first, on smaller numbers
+    ([tn2] has about 21 bits, and [p2 * x] is a shift); only a vertex where it fails is
+    tested with [t] itself.  [tn2] is computed as [ceil (t p2)]; that [t' >= t] is
+    tested, not assumed ([check_triangle]). *)
+Definition p2 : Z := 1048576.
+
+Definition vtest (tn td tn2 x y2 d : Z) : bool :=
+  if (tn2 * d <=? y2)%Z then true else (tn * d <=? td * x)%Z.
+
+Definition check_zcorner2 (tn td tn2 : Z) (a b c : zpoint) : bool :=
+  let u := zsub b a in let v := zsub c a in let w := zsub c b in
+  let x := zcross u v in let y2 := (p2 * x)%Z in
+  (0 <? x)%Z && vtest tn td tn2 x y2 (zdot u v) && vtest tn td tn2 x y2 (- zdot w u)
+  && vtest tn td tn2 x y2 (zdot v w).
+
 Definition triangle : Type := (vertex_kind * vertex_kind * vertex_kind)%type.
 
 Definition check_triangle (alpha t : Q) (tri : triangle) : bool :=
@@ -88,8 +103,10 @@ Definition check_triangle (alpha t : Q) (tri : triangle) : bool :=
   let D := lcm_den pts in
   let an := Qnum alpha in let ad := Zpos (Qden alpha) in
   let tn := Qnum t in let td := Zpos (Qden t) in
+  let tn2 := ((tn * p2 + td - 1) / td)%Z in
+  (0 <=? tn)%Z && (tn * p2 <=? tn2 * td)%Z &&
   forallb (zpt_ok D) pts &&
-  forallb (fun a => forallb (fun b => forallb (fun c => check_zcorner tn td a b c)
+  forallb (fun a => forallb (fun b => forallb (fun c => check_zcorner2 tn td tn2 a b c)
     (zends an ad D vc)) (zends an ad D vb)) (zends an ad D va).
 
 (** The table of triangles already checked: an encoding of a triangle as a [positive]
@@ -595,6 +612,33 @@ Proof.
   - apply test_frac; assumption.
 Qed.
 
+Lemma vtest_sound tn td tn2 x d :
+  (0 <= tn)%Z -> (0 < td)%Z -> (tn * p2 <= tn2 * td)%Z -> (0 < x)%Z ->
+  vtest tn td tn2 x (p2 * x) d = true -> (tn * d <= td * x)%Z.
+Proof.
+  intros H0 H1 H2 Hx; unfold vtest.
+  destruct (tn2 * d <=? p2 * x)%Z eqn:E; [| rewrite Z.leb_le; auto].
+  intros _; rewrite Z.leb_le in E.
+  destruct (Z.le_gt_cases d 0) as [Hd | Hd]; [nia |].
+  assert (S1 : (tn * p2 * d <= tn2 * td * d)%Z) by (apply Z.mul_le_mono_nonneg_r; lia).
+  assert (S2 : (td * (tn2 * d) <= td * (p2 * x))%Z) by (apply Z.mul_le_mono_nonneg_l; lia).
+  assert (S3 : (p2 * (tn * d) <= p2 * (td * x))%Z)
+    by (replace (p2 * (tn * d))%Z with (tn * p2 * d)%Z by ring;
+        replace (p2 * (td * x))%Z with (td * (p2 * x))%Z by ring; nia).
+  unfold p2 in S3; lia.
+Qed.
+
+(** The coarse test first implies the test with [t]. *)
+Lemma zcorner2_sound tn td tn2 a b c :
+  (0 <=? tn)%Z = true -> (tn * p2 <=? tn2 * td)%Z = true -> (0 < td)%Z ->
+  check_zcorner2 tn td tn2 a b c = true -> check_zcorner tn td a b c = true.
+Proof.
+  rewrite Z.leb_le, Z.leb_le; intros H0 H2 H1; unfold check_zcorner2, check_zcorner; cbv zeta.
+  rewrite !andb_true_iff, !Z.ltb_lt; intros [[[Hx Ha] Hb] Hc].
+  apply vtest_sound in Ha; apply vtest_sound in Hb; apply vtest_sound in Hc; auto.
+  rewrite !Z.leb_le; repeat split; nia.
+Qed.
+
 (** ** The endpoint lemma, once for all *)
 
 (** [f] lies above its chord on [0, 1] with a non-positive square term:
@@ -778,7 +822,8 @@ Lemma triangle_good alpha theta t va vb vc xa xb xc :
   good_triangle theta (position alpha va xa) (position alpha vb xb) (position alpha vc xc).
 Proof.
   intros Hth Htan Ht Hchk Ia Ib Ic.
-  unfold check_triangle in Hchk; rewrite andb_true_iff in Hchk; destruct Hchk as [Hok Hchk].
+  unfold check_triangle in Hchk; rewrite !andb_true_iff in Hchk;
+    destruct Hchk as [[[P0 P1] Hok] Hchk].
   set (D := lcm_den (kind_points va ++ kind_points vb ++ kind_points vc)) in *.
   rewrite !forallb_app, !andb_true_iff in Hok; destruct Hok as [Oa [Ob Oc]].
   pose proof (position_z alpha D va xa Oa) as Pa; pose proof (position_z alpha D vb xb Ob) as Pb;
@@ -804,7 +849,8 @@ Proof.
     rewrite forallb_forall in Hchk; specialize (Hchk a Ha).
     rewrite forallb_forall in Hchk; specialize (Hchk b Hb).
     rewrite forallb_forall in Hchk; specialize (Hchk c Hc).
-    exact (check_zcorner_real _ _ _ _ Hchk). }
+    exact (check_zcorner_real _ _ _ _
+             (zcorner2_sound _ _ _ _ _ _ P0 P1 (Pos2Z.is_pos _) Hchk)). }
   set (LA := lerp (zreal a0) (zreal a1)); set (LB := lerp (zreal b0) (zreal b1));
     set (LC := lerp (zreal c0) (zreal c1)).
   assert (Ht0 : 0 <= 0) by lra.
