@@ -1,11 +1,15 @@
 (** * A checker of [Spec.min_angle_theorem], written in Gallina and proven sound.
 
-    [check] derives every output triangle from the configurations itself (stencil, sign
-    patterns, warp edges), computes its three segments from alpha in exact [Q], and tests
-    the 8 corners of its box of positions: [cross > 0] and [cross - t dot >= 0] at each
-    vertex.  Triangles met before are looked up in a table (a [PositiveMap] keyed by an
-    encoding of the triangle, compared exactly after the look-up), so each distinct
-    triangle is computed once.  [check_sound] proves that [check = true] and
+    [check] checks the certificate's case list as written: each listed case's segments
+    are the ones alpha gives, and its corners pass the test: computed exactly, in
+    integers on a common denominator of the triangle's data (no [Q] arithmetic, no
+    [gcd]), at the corners of its box of positions (8, fewer when a vertex is fixed),
+    [cross > 0] and [cross - t dot >= 0] at each vertex.  Then it derives every output
+    triangle of every configuration itself (stencil, sign patterns, warp edges) and looks
+    it up in a table built once from the listed cases under their three rotations (a
+    [PositiveMap] keyed by an encoding of two vertices, then of the third, compared
+    exactly after the look-up): a triangle not listed makes [check] false.  [check_sound]
+    proves that [check = true] and
     [tan theta <= t] give the theorem, using:
     - the endpoint lemma, proven once for all triangles ([concave1], [box]): along each
       segment parameter, [cross] is affine and [cross - t dot] is a polynomial of degree
@@ -20,49 +24,90 @@ From Coq Require Import FSets.FMapPositive.
 From GradedMesh Require Import Spec.
 Import ListNotations.
 
-(** ** The checker (exact rationals) *)
-
-Definition qadd (a b : qpoint) : qpoint := (fst a + fst b, snd a + snd b)%Q.
-Definition qsub (a b : qpoint) : qpoint := (fst a - fst b, snd a - snd b)%Q.
-Definition qscale (k : Q) (a : qpoint) : qpoint := (k * fst a, k * snd a)%Q.
-
-(** The two ends of the segment of an output vertex (in lowest terms, [Qred], which keeps
-    the numbers small). *)
-Definition qred_pt (a : qpoint) : qpoint := (Qred (fst a), Qred (snd a)).
-
-Definition segment (alpha : Q) (v : vertex_kind) : qpoint * qpoint :=
-  match v with
-  | Fixed p => (p, p)
-  | Warp p e => (p, qred_pt (qadd p (qscale alpha e)))
-  | OnEdge p q => (qred_pt (qadd p (qscale alpha (qsub q p))),
-                   qred_pt (qadd p (qscale (1 - alpha) (qsub q p))))
-  end.
-
-(** Cross and dot products of two vectors. *)
-Definition qcross (u v : qpoint) : Q := (fst u * snd v - snd u * fst v)%Q.
-Definition qdot (u v : qpoint) : Q := (fst u * fst v + snd u * snd v)%Q.
+(** ** The checker (exact integers on a common denominator) *)
 
 Definition qlt (x y : Q) : bool := negb (Qle_bool y x).
 
-(** At the corner [a b c]: [cross > 0] and [cross - t dot >= 0] at each vertex, with
-    [u = b - a], [v = c - a], [w = c - b]: the dot products at [a], [b], [c] are
-    [u.v], [-(w.u)] and [v.w]. *)
-Definition check_corner (t : Q) (a b c : qpoint) : bool :=
-  let u := qred_pt (qsub b a) in let v := qred_pt (qsub c a) in
-  let w := qred_pt (qsub c b) in
-  let x := qcross u v in
-  qlt 0 x && Qle_bool (t * qdot u v) x && Qle_bool (- (t * qdot w u)) x
-  && Qle_bool (t * qdot v w) x.
+(** Integer points and their operations. *)
+Definition zpoint : Type := (Z * Z)%type.
+Definition zadd (a b : zpoint) : zpoint := (fst a + fst b, snd a + snd b)%Z.
+Definition zsub (a b : zpoint) : zpoint := (fst a - fst b, snd a - snd b)%Z.
+Definition zscale (k : Z) (a : zpoint) : zpoint := (k * fst a, k * snd a)%Z.
+Definition zcross (u v : zpoint) : Z := (fst u * snd v - snd u * fst v)%Z.
+Definition zdot (u v : zpoint) : Z := (fst u * fst v + snd u * snd v)%Z.
+
+(** A rational [x] as the numerator [zq D x] over the denominator [D]; [zq_ok] tests that
+    this is exact ([zq D x / D = x]), so [D] need not be proven a common multiple. *)
+Definition zq (D : positive) (x : Q) : Z := (Qnum x * (Zpos D / Zpos (Qden x)))%Z.
+Definition zq_ok (D : positive) (x : Q) : bool :=
+  Z.eqb (zq D x * Zpos (Qden x)) (Qnum x * Zpos D).
+Definition zpt (D : positive) (p : qpoint) : zpoint := (zq D (fst p), zq D (snd p)).
+Definition zpt_ok (D : positive) (p : qpoint) : bool := zq_ok D (fst p) && zq_ok D (snd p).
+
+(** The points a vertex's segment is made of, and a common denominator of a list of
+    points (the least common multiple of their denominators). *)
+Definition kind_points (v : vertex_kind) : list qpoint :=
+  match v with Fixed p => [p] | Warp p e => [p; e] | OnEdge p q => [p; q] end.
+
+Definition lcm_den (l : list qpoint) : positive :=
+  fold_left (fun d p => Z.to_pos (Z.lcm (Z.lcm (Zpos d) (Zpos (Qden (fst p))))
+                                         (Zpos (Qden (snd p))))) l 1%positive.
+
+(** The two ends of the segment of an output vertex, with alpha = [an / ad], multiplied
+    by [ad D]: a vertex fixed at [p] ([ad P], twice), warped from [p] along [e]
+    ([ad P], [ad P + an E]), or a cut point of [p q] ([ad P + an (Q - P)],
+    [ad P + (ad - an) (Q - P)]), where [P = D p] etc. are integers. *)
+Definition zsegment (an ad : Z) (D : positive) (v : vertex_kind) : zpoint * zpoint :=
+  match v with
+  | Fixed p => let P := zscale ad (zpt D p) in (P, P)
+  | Warp p e => let P := zscale ad (zpt D p) in (P, zadd P (zscale an (zpt D e)))
+  | OnEdge p q =>
+      let P0 := zpt D p in let d := zsub (zpt D q) P0 in let P := zscale ad P0 in
+      (zadd P (zscale an d), zadd P (zscale (ad - an) d))
+  end.
+
+(** The ends to test: one for a fixed vertex (both ends are the same point), else two. *)
+Definition zends (an ad : Z) (D : positive) (v : vertex_kind) : list zpoint :=
+  let '(a, b) := zsegment an ad D v in
+  match v with Fixed _ => [a] | _ => [a; b] end.
+
+(** At the corner [a b c], with [t = tn / td]: [cross > 0] and [td cross >= tn dot] at
+    each vertex, with [u = b - a], [v = c - a], [w = c - b]: the dot products at [a],
+    [b], [c] are [u.v], [-(w.u)] and [v.w]. *)
+Definition check_zcorner (tn td : Z) (a b c : zpoint) : bool :=
+  let u := zsub b a in let v := zsub c a in let w := zsub c b in
+  let x := zcross u v in let y := (td * x)%Z in
+  (0 <? x)%Z && (tn * zdot u v <=? y)%Z && (- (tn * zdot w u) <=? y)%Z
+  && (tn * zdot v w <=? y)%Z.
+
+(** The same test with a coarser tangent [t' = tn2 / p2 >= t] first, on smaller numbers
+    ([tn2] has about 21 bits, and [p2 * x] is a shift); only a vertex where it fails is
+    tested with [t] itself.  [tn2] is computed as [ceil (t p2)]; that [t' >= t] is
+    tested, not assumed ([check_triangle]). *)
+Definition p2 : Z := 1048576.
+
+Definition vtest (tn td tn2 x y2 d : Z) : bool :=
+  if (tn2 * d <=? y2)%Z then true else (tn * d <=? td * x)%Z.
+
+Definition check_zcorner2 (tn td tn2 : Z) (a b c : zpoint) : bool :=
+  let u := zsub b a in let v := zsub c a in let w := zsub c b in
+  let x := zcross u v in let y2 := (p2 * x)%Z in
+  (0 <? x)%Z && vtest tn td tn2 x y2 (zdot u v) && vtest tn td tn2 x y2 (- zdot w u)
+  && vtest tn td tn2 x y2 (zdot v w).
 
 Definition triangle : Type := (vertex_kind * vertex_kind * vertex_kind)%type.
 
-Definition ends (alpha : Q) (v : vertex_kind) : list qpoint :=
-  let '(a, b) := segment alpha v in [a; b].
-
 Definition check_triangle (alpha t : Q) (tri : triangle) : bool :=
   let '(va, vb, vc) := tri in
-  forallb (fun a => forallb (fun b => forallb (fun c => check_corner t a b c)
-    (ends alpha vc)) (ends alpha vb)) (ends alpha va).
+  let pts := kind_points va ++ kind_points vb ++ kind_points vc in
+  let D := lcm_den pts in
+  let an := Qnum alpha in let ad := Zpos (Qden alpha) in
+  let tn := Qnum t in let td := Zpos (Qden t) in
+  let tn2 := ((tn * p2 + td - 1) / td)%Z in
+  (0 <=? tn)%Z && (tn * p2 <=? tn2 * td)%Z &&
+  forallb (zpt_ok D) pts &&
+  forallb (fun a => forallb (fun b => forallb (fun c => check_zcorner2 tn td tn2 a b c)
+    (zends an ad D vc)) (zends an ad D vb)) (zends an ad D va).
 
 (** The table of triangles already checked: an encoding of a triangle as a [positive]
     (a prefix code of its numbers), used only to find candidates; a hit counts only when
@@ -92,9 +137,6 @@ Definition push_kind (v : vertex_kind) (acc : positive) : positive :=
   | OnEdge p q => push_pt q (push_pt p (xI acc))
   end.
 
-Definition key (tri : triangle) : positive :=
-  let '(a, b, c) := tri in push_kind c (push_kind b (push_kind a xH)).
-
 Definition q_eqb (a b : Q) : bool := Z.eqb (Qnum a) (Qnum b) && Pos.eqb (Qden a) (Qden b).
 Definition pt_eqb (a b : qpoint) : bool := q_eqb (fst a) (fst b) && q_eqb (snd a) (snd b).
 Definition kind_eqb (v w : vertex_kind) : bool :=
@@ -104,26 +146,92 @@ Definition kind_eqb (v w : vertex_kind) : bool :=
   | OnEdge p q, OnEdge r s => pt_eqb p r && pt_eqb q s
   | _, _ => false
   end.
-Definition tri_eqb (x y : triangle) : bool :=
-  let '(a, b, c) := x in let '(d, e, f) := y in kind_eqb a d && kind_eqb b e && kind_eqb c f.
+(** ** The certificate's case list
 
-Definition table : Type := PositiveMap.t triangle.
+    Each case as the certificate writes it: three vertices, each its kind (fixed at
+    [p]; warped from [p] along [e]; a cut point of the edge from [p] to [q]) and the two
+    ends [s0], [s1] of its segment, as in the JSON. *)
+Inductive lvertex :=
+  | LFixed (p s0 s1 : qpoint)
+  | LWarp (p e s0 s1 : qpoint)
+  | LCut (p q s0 s1 : qpoint).
 
-Definition step (alpha t : Q) (st : table * bool) (tri : triangle) : table * bool :=
-  let '(m, ok) := st in
-  if ok then
-    let k := key tri in
-    match PositiveMap.find k m with
-    | Some old => if tri_eqb tri old then (m, true) else (m, check_triangle alpha t tri)
-    | None => if check_triangle alpha t tri then (PositiveMap.add k tri m, true)
-              else (m, false)
-    end
-  else (m, false).
+Definition lcase : Type := (lvertex * lvertex * lvertex)%type.
+
+Definition lkind (v : lvertex) : vertex_kind :=
+  match v with
+  | LFixed p _ _ => Fixed p
+  | LWarp p e _ _ => Warp p e
+  | LCut p q _ _ => OnEdge p q
+  end.
+
+Definition lsegment (v : lvertex) : qpoint * qpoint :=
+  match v with LFixed _ s0 s1 | LWarp _ _ s0 s1 | LCut _ _ s0 s1 => (s0, s1) end.
+
+(** The segment alpha gives a vertex (as [Spec.position] at 0 and 1): [p, p] when fixed,
+    [p, p + alpha e] when warped, [p + alpha (q - p), p + (1 - alpha) (q - p)] for a
+    cut point. *)
+Definition qsegment (alpha : Q) (v : vertex_kind) : qpoint * qpoint :=
+  match v with
+  | Fixed p => (p, p)
+  | Warp p e => (p, ((fst p + alpha * fst e)%Q, (snd p + alpha * snd e)%Q))
+  | OnEdge p q =>
+      let dx := (fst q - fst p)%Q in let dy := (snd q - snd p)%Q in
+      (((fst p + alpha * dx)%Q, (snd p + alpha * dy)%Q),
+       ((fst p + (1 - alpha) * dx)%Q, (snd p + (1 - alpha) * dy)%Q))
+  end.
+
+Definition qpt_eqb (a b : qpoint) : bool := Qeq_bool (fst a) (fst b) && Qeq_bool (snd a) (snd b).
+
+(** The listed segment is the one alpha gives (equal as rationals). *)
+Definition segment_ok (alpha : Q) (v : lvertex) : bool :=
+  let '(a0, a1) := qsegment alpha (lkind v) in
+  let '(b0, b1) := lsegment v in qpt_eqb a0 b0 && qpt_eqb a1 b1.
+
+Definition case_tri (k : lcase) : triangle :=
+  let '(a, b, c) := k in (lkind a, lkind b, lkind c).
+
+(** A listed case: its three segments are alpha's, and its corners pass the test. *)
+Definition case_ok (alpha t : Q) (k : lcase) : bool :=
+  let '(a, b, c) := k in
+  segment_ok alpha a && segment_ok alpha b && segment_ok alpha c
+  && check_triangle alpha t (case_tri k).
+
+Definition rot (tri : triangle) : triangle := let '(a, b, c) := tri in (b, c, a).
+
+(** The table of the listed cases, each under its three rotations (the certificate lists
+    a case in one rotation, the stencil may give it in another), built once: keyed by an
+    encoding of the first two vertices ([push_kind], a prefix code), each entry holds
+    those two vertices and a second map from the code of the third vertex to it.  Any
+    keys are sound: a hit counts only when the stored vertices are equal to the ones
+    looked up. *)
+Definition ctable : Type :=
+  PositiveMap.t (vertex_kind * vertex_kind * PositiveMap.t vertex_kind).
+
+Definition key2 (a b : vertex_kind) : positive := push_kind b (push_kind a xH).
+
+Definition add3 (m : ctable) (tri : triangle) : ctable :=
+  let '(a, b, c) := tri in
+  let k := key2 a b in
+  let one := PositiveMap.add (push_kind c xH) c (PositiveMap.empty vertex_kind) in
+  match PositiveMap.find k m with
+  | Some (a', b', inner) =>
+      if kind_eqb a a' && kind_eqb b b'
+      then PositiveMap.add k (a', b', PositiveMap.add (push_kind c xH) c inner) m
+      else PositiveMap.add k (a, b, one) m
+  | None => PositiveMap.add k (a, b, one) m
+  end.
+
+Definition add_case (m : ctable) (k : lcase) : ctable :=
+  let tri := case_tri k in add3 (add3 (add3 m tri) (rot tri)) (rot (rot tri)).
+
+Definition case_table (cases : list lcase) : ctable :=
+  fold_left add_case cases (PositiveMap.empty _).
 
 (** A second table, one level up: the output triangles of one stencil triangle of one
     configuration and pattern are the product of the choices of its three vertices (a
     [slot] each: fixed, warped along one of a list of edges, or a cut point), and many
-    configurations share that product; it is checked once. *)
+    configurations share that product; it is looked up once. *)
 Inductive slot := SFixed (p : qpoint) | SWarp (p : qpoint) (es : list qpoint) | SEdge (p q : qpoint).
 
 Definition slot_of (c : config) (s : signs) (r : point_ref) : slot :=
@@ -178,31 +286,51 @@ Definition slot_eqb (x y : slot) : bool :=
 Definition slots_eqb (x y : slots3) : bool :=
   let '(a, b, c) := x in let '(d, e, f) := y in slot_eqb a d && slot_eqb b e && slot_eqb c f.
 
-Definition state : Type := (PositiveMap.t slots3 * table * bool)%type.
+(** Every triangle of the product of [x] is in the case table: one look-up of the first
+    two vertices, then one in its second map per third vertex (their codes computed once
+    per product). *)
+Definition covered (m : ctable) (x : slots3) : bool :=
+  let '(a, b, c) := x in
+  let kc := map (fun vc => (push_kind vc xH, vc)) (slot_kinds c) in
+  forallb (fun va => let ka := push_kind va xH in
+    forallb (fun vb =>
+      match PositiveMap.find (push_kind vb ka) m with
+      | Some (a', b', inner) =>
+          kind_eqb va a' && kind_eqb vb b' &&
+          forallb (fun kv => match PositiveMap.find (fst kv) inner with
+                             | Some c' => kind_eqb (snd kv) c'
+                             | None => false
+                             end) kc
+      | None => false
+      end) (slot_kinds b)) (slot_kinds a).
 
-Definition fresh (alpha t : Q) (m1 : PositiveMap.t slots3) (m2 : table) (x : slots3) : state :=
-  let '(m2', ok) := fold_left (step alpha t) (product x) (m2, true) in
-  if ok then (PositiveMap.add (skey x) x m1, m2', true) else (m1, m2', false).
+Definition state : Type := (PositiveMap.t slots3 * bool)%type.
 
-Definition step2 (alpha t : Q) (st : state) (x : slots3) : state :=
-  let '(m1, m2, ok) := st in
+Definition fresh (m : ctable) (m1 : PositiveMap.t slots3) (x : slots3) : state :=
+  if covered m x then (PositiveMap.add (skey x) x m1, true) else (m1, false).
+
+Definition step2 (m : ctable) (st : state) (x : slots3) : state :=
+  let '(m1, ok) := st in
   if ok then
     match PositiveMap.find (skey x) m1 with
-    | Some old => if slots_eqb x old then st else fresh alpha t m1 m2 x
-    | None => fresh alpha t m1 m2 x
+    | Some old => if slots_eqb x old then st else fresh m m1 x
+    | None => fresh m m1 x
     end
   else st.
 
-Definition check_all (keep_all_zero : bool) (alpha t : Q) (configurations : list config)
+(** Every output triangle of every configuration is in the case table [m]. *)
+Definition cover_all (keep_all_zero : bool) (m : ctable) (configurations : list config)
     : bool :=
-  snd (fold_left (fun st c => fold_left (step2 alpha t) (slots keep_all_zero c) st)
-         configurations (PositiveMap.empty slots3, PositiveMap.empty triangle, true)).
+  snd (fold_left (fun st c => fold_left (step2 m) (slots keep_all_zero c) st)
+         configurations (PositiveMap.empty slots3, true)).
 
-(** The whole check: 0 < theta < 90 degrees, t >= 0, and every derived triangle. *)
+(** The whole check: 0 < theta < 90 degrees, t >= 0, every listed case (its segments and
+    its corners), and every output triangle derived from every configuration is a listed
+    case under one of its rotations. *)
 Definition check (keep_all_zero : bool) (alpha theta t : Q) (configurations : list config)
-    : bool :=
-  qlt 0 theta && qlt theta 90 && Qle_bool 0 t && check_all keep_all_zero alpha t configurations.
-
+    (cases : list lcase) : bool :=
+  qlt 0 theta && qlt theta 90 && Qle_bool 0 t && forallb (case_ok alpha t) cases &&
+  cover_all keep_all_zero (case_table cases) configurations.
 (** ** Soundness of the table *)
 
 Lemma q_eqb_eq a b : q_eqb a b = true -> a = b.
@@ -225,45 +353,71 @@ Proof.
     subst; reflexivity.
 Qed.
 
-Lemma tri_eqb_eq x y : tri_eqb x y = true -> x = y.
+(** The tables hold only triangles with the property [P]. *)
+Definition ctable_ok (P : triangle -> Prop) (m : ctable) : Prop :=
+  forall k a b inner, PositiveMap.find k m = Some (a, b, inner) ->
+  forall kc c, PositiveMap.find kc inner = Some c -> P (a, b, c).
+
+Lemma add3_ok P m tri : ctable_ok P m -> P tri -> ctable_ok P (add3 m tri).
 Proof.
-  destruct x as [[a b] c], y as [[d e] f]; simpl; rewrite !andb_true_iff.
-  intros [[H1 H2] H3].
-  now rewrite (kind_eqb_eq _ _ H1), (kind_eqb_eq _ _ H2), (kind_eqb_eq _ _ H3).
+  destruct tri as [[a b] c]; intros Hm Hp; unfold add3.
+  assert (One : forall kc c', PositiveMap.find kc
+            (PositiveMap.add (push_kind c xH) c (PositiveMap.empty vertex_kind)) = Some c' ->
+            c' = c).
+  { intros kc c'; destruct (Pos.eq_dec kc (push_kind c xH)) as [-> | Hne].
+    - rewrite PositiveMap.gss; congruence.
+    - rewrite PositiveMap.gso, PositiveMap.gempty by exact Hne; discriminate. }
+  assert (Fresh : ctable_ok P (PositiveMap.add (key2 a b) (a, b,
+            PositiveMap.add (push_kind c xH) c (PositiveMap.empty vertex_kind)) m)).
+  { intros k a0 b0 i0 Hk kc c0 Hc; destruct (Pos.eq_dec k (key2 a b)) as [-> | Hne].
+    - rewrite PositiveMap.gss in Hk; injection Hk as <- <- <-.
+      rewrite (One _ _ Hc); exact Hp.
+    - rewrite PositiveMap.gso in Hk by exact Hne; exact (Hm _ _ _ _ Hk _ _ Hc). }
+  destruct (PositiveMap.find (key2 a b) m) as [[[a' b'] inner] |] eqn:Hf; [| exact Fresh].
+  destruct (kind_eqb a a' && kind_eqb b b') eqn:He; [| exact Fresh].
+  rewrite andb_true_iff in He; destruct He as [E1 E2].
+  apply kind_eqb_eq in E1; apply kind_eqb_eq in E2; subst a' b'.
+  intros k a0 b0 i0 Hk kc c0 Hc; destruct (Pos.eq_dec k (key2 a b)) as [-> | Hne].
+  - rewrite PositiveMap.gss in Hk; injection Hk as <- <- <-.
+    destruct (Pos.eq_dec kc (push_kind c xH)) as [-> | Hne'].
+    + rewrite PositiveMap.gss in Hc; injection Hc as <-; exact Hp.
+    + rewrite PositiveMap.gso in Hc by exact Hne'; exact (Hm _ _ _ _ Hf _ _ Hc).
+  - rewrite PositiveMap.gso in Hk by exact Hne; exact (Hm _ _ _ _ Hk _ _ Hc).
 Qed.
 
-Definition table_ok (alpha t : Q) (m : table) : Prop :=
-  forall k tri, PositiveMap.find k m = Some tri -> check_triangle alpha t tri = true.
-
-Lemma step_ok alpha t m ok tri :
-  table_ok alpha t m ->
-  table_ok alpha t (fst (step alpha t (m, ok) tri)) /\
-  (snd (step alpha t (m, ok) tri) = true -> ok = true /\ check_triangle alpha t tri = true).
+Lemma case_table_ok P cases :
+  (forall k, In k cases -> P (case_tri k) /\ P (rot (case_tri k)) /\
+                           P (rot (rot (case_tri k)))) ->
+  ctable_ok P (case_table cases).
 Proof.
-  intros Hm; unfold step.
-  destruct ok; [| simpl; split; [exact Hm | discriminate]].
-  destruct (PositiveMap.find (key tri) m) as [old |] eqn:Hf.
-  - destruct (tri_eqb tri old) eqn:He; simpl; split; auto.
-    intros _; split; auto; rewrite (tri_eqb_eq _ _ He); exact (Hm _ _ Hf).
-  - destruct (check_triangle alpha t tri) eqn:Hc; simpl; split; try discriminate; auto.
-    intros k x; destruct (Pos.eq_dec k (key tri)) as [-> | Hne].
-    + rewrite PositiveMap.gss; intros [= <-]; exact Hc.
-    + rewrite PositiveMap.gso by exact Hne; apply Hm.
+  intros H; unfold case_table.
+  assert (H0 : ctable_ok P (PositiveMap.empty _))
+    by (intros k a b i Hk; rewrite PositiveMap.gempty in Hk; discriminate).
+  revert H0; generalize (PositiveMap.empty (vertex_kind * vertex_kind * PositiveMap.t vertex_kind)).
+  induction cases as [| k cases IH]; intros m Hm; cbn [fold_left]; [exact Hm |].
+  apply IH; [intros k' Hk'; apply H; right; exact Hk' |].
+  destruct (H k (or_introl eq_refl)) as [H1 [H2 H3]].
+  unfold add_case; apply add3_ok; [apply add3_ok; [apply add3_ok |] |]; assumption.
 Qed.
 
-Lemma fold_step_ok alpha t l : forall m ok,
-  table_ok alpha t m ->
-  table_ok alpha t (fst (fold_left (step alpha t) l (m, ok))) /\
-  (snd (fold_left (step alpha t) l (m, ok)) = true ->
-   ok = true /\ forall tri, In tri l -> check_triangle alpha t tri = true).
+Lemma covered_ok P m x : ctable_ok P m -> covered m x = true ->
+  forall tri, In tri (product x) -> P tri.
 Proof.
-  induction l as [| x l IH]; intros m ok Hm; cbn [fold_left].
-  - split; [exact Hm | simpl; intros ->; split; [reflexivity | contradiction]].
-  - destruct (step_ok alpha t m ok x Hm) as [Hm' Hs].
-    destruct (step alpha t (m, ok) x) as [m' ok'] eqn:E; simpl in Hm', Hs.
-    destruct (IH m' ok' Hm') as [H1 H2]; split; [exact H1 |].
-    intros H; destruct (H2 H) as [-> Hall]; destruct (Hs eq_refl) as [-> Hx].
-    split; [reflexivity | intros tri [<- | Hin]; auto].
+  destruct x as [[a b] c]; unfold covered, product; intros Hm H tri Hin.
+  apply in_flat_map in Hin; destruct Hin as [va [Ha Hin]].
+  apply in_flat_map in Hin; destruct Hin as [vb [Hb Hin]].
+  apply in_map_iff in Hin; destruct Hin as [vc [<- Hc]].
+  rewrite forallb_forall in H; specialize (H va Ha); cbv beta zeta in H.
+  rewrite forallb_forall in H; specialize (H vb Hb); cbv beta in H.
+  destruct (PositiveMap.find (push_kind vb (push_kind va xH)) m) as [[[a' b'] inner] |]
+    eqn:Hf; [| discriminate].
+  rewrite !andb_true_iff in H; destruct H as [[E1 E2] H].
+  apply kind_eqb_eq in E1; apply kind_eqb_eq in E2; subst a' b'.
+  rewrite forallb_forall in H.
+  specialize (H (push_kind vc xH, vc) (in_map (fun vc => (push_kind vc xH, vc)) _ _ Hc)).
+  cbn [fst snd] in H.
+  destruct (PositiveMap.find (push_kind vc xH) inner) as [c' |] eqn:Hg; [| discriminate].
+  apply kind_eqb_eq in H; subst c'; exact (Hm _ _ _ _ Hf _ _ Hg).
 Qed.
 
 Lemma pts_eqb_eq l l' : pts_eqb l l' = true -> l = l'.
@@ -286,83 +440,73 @@ Proof.
   intros [[H1 H2] H3]; now rewrite (E _ _ H1), (E _ _ H2), (E _ _ H3).
 Qed.
 
-Definition slots_ok (alpha t : Q) (m : PositiveMap.t slots3) : Prop :=
-  forall k x, PositiveMap.find k m = Some x ->
-  forall tri, In tri (product x) -> check_triangle alpha t tri = true.
+Definition slots_ok (P : triangle -> Prop) (m1 : PositiveMap.t slots3) : Prop :=
+  forall k x, PositiveMap.find k m1 = Some x -> forall tri, In tri (product x) -> P tri.
 
-Definition inv (alpha t : Q) (st : state) : Prop :=
-  slots_ok alpha t (fst (fst st)) /\ table_ok alpha t (snd (fst st)).
-
-Lemma fresh_ok alpha t m1 m2 x :
-  inv alpha t (m1, m2, true) ->
-  inv alpha t (fresh alpha t m1 m2 x) /\
-  (snd (fresh alpha t m1 m2 x) = true ->
-   forall tri, In tri (product x) -> check_triangle alpha t tri = true).
+Lemma fresh_ok P m m1 x :
+  ctable_ok P m -> slots_ok P m1 ->
+  slots_ok P (fst (fresh m m1 x)) /\
+  (snd (fresh m m1 x) = true -> forall tri, In tri (product x) -> P tri).
 Proof.
-  intros [H1 H2]; unfold fresh; simpl in H1, H2.
-  destruct (fold_step_ok alpha t (product x) m2 true H2) as [H2' Hs].
-  destruct (fold_left (step alpha t) (product x) (m2, true)) as [m2' ok] eqn:E.
-  simpl in H2', Hs; destruct ok; simpl.
-  - destruct (Hs eq_refl) as [_ Hall]; split; [split; [| exact H2'] | exact (fun _ => Hall)].
-    unfold slots_ok; cbn [fst]; intros k y.
-    destruct (Pos.eq_dec k (skey x)) as [-> | Hne].
-    + rewrite PositiveMap.gss; intros [= <-]; exact Hall.
-    + rewrite PositiveMap.gso by exact Hne; apply H1.
-  - split; [split; [exact H1 | exact H2'] | discriminate].
+  intros Hm H1; unfold fresh.
+  destruct (covered m x) eqn:Hc; cbn [fst snd]; [| split; [exact H1 | discriminate]].
+  pose proof (covered_ok P m x Hm Hc) as Hall.
+  split; [| exact (fun _ => Hall)].
+  intros k y; destruct (Pos.eq_dec k (skey x)) as [-> | Hne].
+  - rewrite PositiveMap.gss; intros [= <-]; exact Hall.
+  - rewrite PositiveMap.gso by exact Hne; apply H1.
 Qed.
 
-Lemma step2_ok alpha t st x :
-  inv alpha t st ->
-  inv alpha t (step2 alpha t st x) /\
-  (snd (step2 alpha t st x) = true ->
-   snd st = true /\ forall tri, In tri (product x) -> check_triangle alpha t tri = true).
+Lemma step2_ok P m st x :
+  ctable_ok P m -> slots_ok P (fst st) ->
+  slots_ok P (fst (step2 m st x)) /\
+  (snd (step2 m st x) = true ->
+   snd st = true /\ forall tri, In tri (product x) -> P tri).
 Proof.
-  destruct st as [[m1 m2] ok]; intros Hi; unfold step2.
-  destruct ok; [| split; [exact Hi | simpl; discriminate]].
+  destruct st as [m1 ok]; intros Hm Hi; unfold step2; cbn [fst snd] in *.
+  destruct ok; [| split; [exact Hi | discriminate]].
   destruct (PositiveMap.find (skey x) m1) as [old |] eqn:Hf.
   - destruct (slots_eqb x old) eqn:He.
     + split; [exact Hi | intros _; split; [reflexivity |]].
-      rewrite (slots_eqb_eq _ _ He); exact (proj1 Hi _ _ Hf).
-    + destruct (fresh_ok alpha t m1 m2 x Hi) as [A B]; split; [exact A | auto].
-  - destruct (fresh_ok alpha t m1 m2 x Hi) as [A B]; split; [exact A | auto].
+      rewrite (slots_eqb_eq _ _ He); exact (Hi _ _ Hf).
+    + destruct (fresh_ok P m m1 x Hm Hi) as [A B]; split; [exact A | auto].
+  - destruct (fresh_ok P m m1 x Hm Hi) as [A B]; split; [exact A | auto].
 Qed.
 
-Lemma fold_step2_ok alpha t l : forall st,
-  inv alpha t st ->
-  inv alpha t (fold_left (step2 alpha t) l st) /\
-  (snd (fold_left (step2 alpha t) l st) = true ->
-   snd st = true /\ forall x, In x l -> forall tri, In tri (product x) ->
-   check_triangle alpha t tri = true).
+Lemma fold_step2_ok P m l : forall st,
+  ctable_ok P m -> slots_ok P (fst st) ->
+  slots_ok P (fst (fold_left (step2 m) l st)) /\
+  (snd (fold_left (step2 m) l st) = true ->
+   snd st = true /\ forall x, In x l -> forall tri, In tri (product x) -> P tri).
 Proof.
-  induction l as [| x l IH]; intros st Hi; cbn [fold_left].
+  induction l as [| x l IH]; intros st Hm Hi; cbn [fold_left].
   - split; [exact Hi | intros H; split; [exact H | contradiction]].
-  - destruct (step2_ok alpha t st x Hi) as [Hi' Hs].
-    destruct (IH _ Hi') as [H1 H2]; split; [exact H1 |].
+  - destruct (step2_ok P m st x Hm Hi) as [Hi' Hs].
+    destruct (IH _ Hm Hi') as [H1 H2]; split; [exact H1 |].
     intros H; destruct (H2 H) as [Hok Hall]; destruct (Hs Hok) as [Hok0 Hx].
     split; [exact Hok0 | intros y [<- | Hin]; [exact Hx | exact (Hall y Hin)]].
 Qed.
 
-Lemma fold_configs_ok keep alpha t cs : forall st,
-  inv alpha t st ->
-  snd (fold_left (fun st c => fold_left (step2 alpha t) (slots keep c) st) cs st) = true ->
-  forall c x tri, In c cs -> In x (slots keep c) -> In tri (product x) ->
-  check_triangle alpha t tri = true.
+Lemma fold_false m l m1 : fold_left (step2 m) l (m1, false) = (m1, false).
+Proof. revert m1; induction l as [| y l IH]; intros m1; cbn [fold_left]; [reflexivity | apply IH]. Qed.
+
+Lemma fold_configs_ok P keep m cs : forall st,
+  ctable_ok P m -> slots_ok P (fst st) ->
+  snd (fold_left (fun st c => fold_left (step2 m) (slots keep c) st) cs st) = true ->
+  forall c x tri, In c cs -> In x (slots keep c) -> In tri (product x) -> P tri.
 Proof.
-  induction cs as [| c cs IH]; intros st Hi H c' x tri Hc Hx Htri;
+  induction cs as [| c cs IH]; intros st Hm Hi H c' x tri Hc Hx Htri;
     cbn [fold_left In] in *; [contradiction |].
-  destruct (fold_step2_ok alpha t (slots keep c) st Hi) as [Hi' Hs].
-  assert (Hok : snd (fold_left (step2 alpha t) (slots keep c) st) = true).
-  { set (st' := fold_left (step2 alpha t) (slots keep c) st) in *.
-    destruct st' as [[m1 m2] ok]; destruct ok; [reflexivity | exfalso; revert H].
-    assert (Hf : forall l m1 m2, fold_left (step2 alpha t) l (m1, m2, false) = (m1, m2, false)).
-    { intro l; induction l as [| y l IHl]; intros; cbn [fold_left]; [reflexivity |].
-      apply IHl. }
-    clear IH Hc Hx Htri Hs Hi'; generalize m1 m2; induction cs as [| d cs IHc]; intros n1 n2;
+  destruct (fold_step2_ok P m (slots keep c) st Hm Hi) as [Hi' Hs].
+  assert (Hok : snd (fold_left (step2 m) (slots keep c) st) = true).
+  { set (st' := fold_left (step2 m) (slots keep c) st) in *.
+    destruct st' as [m1 ok]; destruct ok; [reflexivity | exfalso; revert H].
+    clear IH Hc Hx Htri Hs Hi'; generalize m1; induction cs as [| d cs IHc]; intros n1;
       cbn [fold_left]; [simpl; intro E; discriminate E |].
-    rewrite Hf; apply IHc. }
+    rewrite fold_false; apply IHc. }
   destruct (Hs Hok) as [_ Hall].
   destruct Hc as [<- | Hc]; [exact (Hall _ Hx _ Htri) |].
-  exact (IH _ Hi' H c' x tri Hc Hx Htri).
+  exact (IH _ Hm Hi' H c' x tri Hc Hx Htri).
 Qed.
 
 (** ** From rationals to reals *)
@@ -375,56 +519,124 @@ Proof. unfold Q2R; simpl; field. Qed.
 Lemma Q2R_0 : Q2R 0 = 0.
 Proof. unfold Q2R; simpl; field. Qed.
 
-Lemma Q2R_red q : Q2R (Qred q) = Q2R q.
-Proof. apply Qeq_eqR, Qred_correct. Qed.
-
-Ltac q2r := repeat first [rewrite Q2R_red | rewrite Q2R_plus | rewrite Q2R_minus | rewrite Q2R_mult
-                         | rewrite Q2R_opp | rewrite Q2R_1 | rewrite Q2R_0].
-
-
 Definition lerp (P Q : point) (x : R) : point :=
   (fst P + x * (fst Q - fst P), snd P + x * (snd Q - snd P)).
 
-Lemma position_lerp alpha v x :
-  position alpha v x = lerp (real (fst (segment alpha v))) (real (snd (segment alpha v))) x.
+Definition scale (k : R) (P : point) : point := (k * fst P, k * snd P).
+
+Definition zreal (p : zpoint) : point := (IZR (fst p), IZR (snd p)).
+
+Ltac izr := repeat first [rewrite plus_IZR | rewrite minus_IZR | rewrite mult_IZR
+                         | rewrite opp_IZR].
+
+Lemma IZR_pos_neq p : IZR (Zpos p) <> 0.
+Proof. apply IZR_neq; discriminate. Qed.
+
+Lemma IZR_pos_gt p : 0 < IZR (Zpos p).
+Proof. apply IZR_lt; reflexivity. Qed.
+
+Lemma zq_R D x : zq_ok D x = true -> Q2R x = IZR (zq D x) / IZR (Zpos D).
 Proof.
-  destruct v as [p | p e | p q];
-    unfold position, lerp, segment, real, qred_pt, qadd, qscale, qsub;
-    cbn [fst snd]; q2r; f_equal; ring.
+  unfold zq_ok; rewrite Z.eqb_eq; intro H; unfold Q2R.
+  pose proof (IZR_pos_neq D); pose proof (IZR_pos_neq (Qden x)).
+  replace (IZR (Qnum x)) with (IZR (zq D x) * IZR (Zpos (Qden x)) / IZR (Zpos D))
+    by (rewrite <- mult_IZR, H, mult_IZR; field; auto).
+  field; auto.
+Qed.
+
+(** With exact integers, the position on a segment is the scaled-down position on the
+    integer segment. *)
+Lemma position_z alpha D v x :
+  forallb (zpt_ok D) (kind_points v) = true ->
+  let '(z0, z1) := zsegment (Qnum alpha) (Zpos (Qden alpha)) D v in
+  position alpha v x
+  = scale (/ (IZR (Zpos (Qden alpha)) * IZR (Zpos D))) (lerp (zreal z0) (zreal z1) x).
+Proof.
+  pose proof (IZR_pos_neq D); pose proof (IZR_pos_neq (Qden alpha)).
+  assert (Ea : Q2R alpha = IZR (Qnum alpha) / IZR (Zpos (Qden alpha))) by reflexivity.
+  destruct v as [p | p e | p q]; cbn [kind_points forallb zsegment];
+    unfold zpt_ok; rewrite ?andb_true_iff; intros;
+    repeat match goal with H : _ /\ _ |- _ => destruct H end;
+    unfold position, real; rewrite ?Ea;
+    repeat match goal with H : zq_ok _ _ = true |- _ => rewrite (zq_R _ _ H); clear H end;
+    unfold zpt, zscale, zadd, zsub, zreal, lerp, scale; cbn [fst snd];
+    izr; f_equal; field; auto.
 Qed.
 
 (** The test at the first vertex: [cross - t dot]. *)
 Definition test (t : R) (A B C : point) : R := cross A B C - t * dot A B C.
 
-Lemma check_corner_real t a b c :
-  check_corner t a b c = true ->
-  let A := real a in let B := real b in let C := real c in
+Lemma test_frac (T n X Y : R) : 0 < T -> n * Y <= T * X -> X - n * / T * Y >= 0.
+Proof.
+  intros HT H.
+  replace (X - n * / T * Y) with ((T * X - n * Y) * / T) by (field; lra).
+  apply Rle_ge, Rmult_le_pos; [lra | apply Rlt_le, Rinv_0_lt_compat; exact HT].
+Qed.
+
+Lemma check_zcorner_real t a b c :
+  check_zcorner (Qnum t) (Zpos (Qden t)) a b c = true ->
+  let A := zreal a in let B := zreal b in let C := zreal c in
   cross A B C > 0 /\ test (Q2R t) A B C >= 0 /\ test (Q2R t) B C A >= 0 /\
   test (Q2R t) C A B >= 0.
 Proof.
-  unfold check_corner, qlt; rewrite !andb_true_iff, negb_true_iff.
-  set (u := qred_pt (qsub b a)); set (v := qred_pt (qsub c a)); set (w := qred_pt (qsub c b)).
+  unfold check_zcorner; rewrite !andb_true_iff, Z.ltb_lt, !Z.leb_le.
   intros [[[H0 H1] H2] H3].
-  assert (H0' : ~ (qcross u v <= 0)%Q) by (rewrite <- Qle_bool_iff; congruence).
-  apply Qnot_le_lt, Qlt_Rlt in H0'.
-  apply Qle_bool_iff, Qle_Rle in H1; apply Qle_bool_iff, Qle_Rle in H2;
-    apply Qle_bool_iff, Qle_Rle in H3.
-  assert (Ex : Q2R (qcross u v) = cross (real a) (real b) (real c))
-    by (unfold u, v, qcross, qred_pt, qsub, cross, real; cbn [fst snd]; q2r; ring).
-  assert (Ea : Q2R (qdot u v) = dot (real a) (real b) (real c))
-    by (unfold u, v, qdot, qred_pt, qsub, dot, real; cbn [fst snd]; q2r; ring).
-  assert (Eb : Q2R (- (t * qdot w u)) = Q2R t * dot (real b) (real c) (real a))
-    by (unfold w, u, qdot, qred_pt, qsub, dot, real; cbn [fst snd]; q2r; ring).
-  assert (Ec : Q2R (t * qdot v w) = Q2R t * dot (real c) (real a) (real b))
-    by (unfold v, w, qdot, qred_pt, qsub, dot, real; cbn [fst snd]; q2r; ring).
-  rewrite Q2R_mult, Ea, Ex in H1; rewrite Eb, Ex in H2; rewrite Ec, Ex in H3;
-    rewrite Ex, Q2R_0 in H0'.
-  unfold test; simpl.
-  assert (Hb : cross (real b) (real c) (real a) = cross (real a) (real b) (real c))
+  apply IZR_lt in H0; apply IZR_le in H1; apply IZR_le in H2; apply IZR_le in H3.
+  repeat (rewrite mult_IZR in H1 || rewrite mult_IZR in H2 || rewrite mult_IZR in H3
+          || rewrite opp_IZR in H2).
+  set (u := zsub b a) in *; set (v := zsub c a) in *; set (w := zsub c b) in *.
+  assert (Ex : IZR (zcross u v) = cross (zreal a) (zreal b) (zreal c))
+    by (unfold u, v, zcross, zsub, cross, zreal; cbn [fst snd];
+        izr; ring).
+  assert (Ea : IZR (zdot u v) = dot (zreal a) (zreal b) (zreal c))
+    by (unfold u, v, zdot, zsub, dot, zreal; cbn [fst snd];
+        izr; ring).
+  assert (Eb : - IZR (zdot w u) = dot (zreal b) (zreal c) (zreal a))
+    by (unfold w, u, zdot, zsub, dot, zreal; cbn [fst snd];
+        izr; ring).
+  assert (Ec : IZR (zdot v w) = dot (zreal c) (zreal a) (zreal b))
+    by (unfold v, w, zdot, zsub, dot, zreal; cbn [fst snd];
+        izr; ring).
+  assert (Hb : cross (zreal b) (zreal c) (zreal a) = cross (zreal a) (zreal b) (zreal c))
     by (unfold cross; ring).
-  assert (Hc : cross (real c) (real a) (real b) = cross (real a) (real b) (real c))
+  assert (Hc : cross (zreal c) (zreal a) (zreal b) = cross (zreal a) (zreal b) (zreal c))
     by (unfold cross; ring).
-  rewrite Hb, Hc; repeat split; lra.
+  rewrite Ex in H0, H1, H2, H3; rewrite Ea in H1; rewrite Ec in H3.
+  replace (- (IZR (Qnum t) * IZR (zdot w u))) with (IZR (Qnum t) * - IZR (zdot w u)) in H2
+    by ring; rewrite Eb in H2.
+  pose proof (IZR_pos_gt (Qden t)) as HT.
+  unfold test, Q2R; rewrite Hb, Hc; repeat split.
+  - lra.
+  - apply test_frac; assumption.
+  - apply test_frac; assumption.
+  - apply test_frac; assumption.
+Qed.
+
+Lemma vtest_sound tn td tn2 x d :
+  (0 <= tn)%Z -> (0 < td)%Z -> (tn * p2 <= tn2 * td)%Z -> (0 < x)%Z ->
+  vtest tn td tn2 x (p2 * x) d = true -> (tn * d <= td * x)%Z.
+Proof.
+  intros H0 H1 H2 Hx; unfold vtest.
+  destruct (tn2 * d <=? p2 * x)%Z eqn:E; [| rewrite Z.leb_le; auto].
+  intros _; rewrite Z.leb_le in E.
+  destruct (Z.le_gt_cases d 0) as [Hd | Hd]; [nia |].
+  assert (S1 : (tn * p2 * d <= tn2 * td * d)%Z) by (apply Z.mul_le_mono_nonneg_r; lia).
+  assert (S2 : (td * (tn2 * d) <= td * (p2 * x))%Z) by (apply Z.mul_le_mono_nonneg_l; lia).
+  assert (S3 : (p2 * (tn * d) <= p2 * (td * x))%Z)
+    by (replace (p2 * (tn * d))%Z with (tn * p2 * d)%Z by ring;
+        replace (p2 * (td * x))%Z with (td * (p2 * x))%Z by ring; nia).
+  unfold p2 in S3; lia.
+Qed.
+
+(** The coarse test first implies the test with [t]. *)
+Lemma zcorner2_sound tn td tn2 a b c :
+  (0 <=? tn)%Z = true -> (tn * p2 <=? tn2 * td)%Z = true -> (0 < td)%Z ->
+  check_zcorner2 tn td tn2 a b c = true -> check_zcorner tn td a b c = true.
+Proof.
+  rewrite Z.leb_le, Z.leb_le; intros H0 H2 H1; unfold check_zcorner2, check_zcorner; cbv zeta.
+  rewrite !andb_true_iff, !Z.ltb_lt; intros [[[Hx Ha] Hb] Hc].
+  apply vtest_sound in Ha; apply vtest_sound in Hb; apply vtest_sound in Hc; auto.
+  rewrite !Z.leb_le; repeat split; nia.
 Qed.
 
 (** ** The endpoint lemma, once for all *)
@@ -579,6 +791,30 @@ Qed.
 
 (** ** Soundness *)
 
+Lemma cross_scale k A B C : cross (scale k A) (scale k B) (scale k C) = k * k * cross A B C.
+Proof. unfold cross, scale; simpl; ring. Qed.
+
+Lemma test_scale t k A B C : test t (scale k A) (scale k B) (scale k C) = k * k * test t A B C.
+Proof. unfold test, cross, dot, scale; simpl; ring. Qed.
+
+Lemma lerp_same P x : lerp P P x = P.
+Proof. destruct P; unfold lerp; simpl; f_equal; ring. Qed.
+
+(** Each corner of a segment's parameter box is one of the ends [zends] tests. *)
+Lemma zends_pick an ad D v r :
+  In r [0; 1] ->
+  let '(z0, z1) := zsegment an ad D v in
+  exists p, In p (zends an ad D v) /\ lerp (zreal z0) (zreal z1) r = zreal p.
+Proof.
+  intros Hr; unfold zends; destruct (zsegment an ad D v) as [z0 z1] eqn:E.
+  destruct Hr as [<- | [<- | []]].
+  - exists z0; rewrite lerp_0; destruct v; simpl; auto.
+  - destruct v as [p | p e | p q].
+    + exists z0; simpl in E; injection E as <- <-; rewrite lerp_same; simpl; auto.
+    + exists z1; rewrite lerp_1; simpl; auto.
+    + exists z1; rewrite lerp_1; simpl; auto.
+Qed.
+
 Lemma triangle_good alpha theta t va vb vc xa xb xc :
   0 < Q2R theta * PI / 180 < PI / 2 -> tan (Q2R theta * PI / 180) <= Q2R t -> 0 <= Q2R t ->
   check_triangle alpha t (va, vb, vc) = true ->
@@ -586,66 +822,82 @@ Lemma triangle_good alpha theta t va vb vc xa xb xc :
   good_triangle theta (position alpha va xa) (position alpha vb xb) (position alpha vc xc).
 Proof.
   intros Hth Htan Ht Hchk Ia Ib Ic.
-  rewrite !position_lerp.
-  destruct (segment alpha va) as [a0 a1] eqn:Ea, (segment alpha vb) as [b0 b1] eqn:Eb,
-    (segment alpha vc) as [c0 c1] eqn:Ec; simpl.
-  unfold check_triangle, ends in Hchk; rewrite Ea, Eb, Ec in Hchk.
+  unfold check_triangle in Hchk; rewrite !andb_true_iff in Hchk;
+    destruct Hchk as [[[P0 P1] Hok] Hchk].
+  set (D := lcm_den (kind_points va ++ kind_points vb ++ kind_points vc)) in *.
+  rewrite !forallb_app, !andb_true_iff in Hok; destruct Hok as [Oa [Ob Oc]].
+  pose proof (position_z alpha D va xa Oa) as Pa; pose proof (position_z alpha D vb xb Ob) as Pb;
+    pose proof (position_z alpha D vc xc Oc) as Pc.
+  pose proof (zends_pick (Qnum alpha) (Zpos (Qden alpha)) D va) as Ka;
+    pose proof (zends_pick (Qnum alpha) (Zpos (Qden alpha)) D vb) as Kb;
+    pose proof (zends_pick (Qnum alpha) (Zpos (Qden alpha)) D vc) as Kc.
+  destruct (zsegment (Qnum alpha) (Zpos (Qden alpha)) D va) as [a0 a1];
+    destruct (zsegment (Qnum alpha) (Zpos (Qden alpha)) D vb) as [b0 b1];
+    destruct (zsegment (Qnum alpha) (Zpos (Qden alpha)) D vc) as [c0 c1].
+  rewrite Pa, Pb, Pc; clear Pa Pb Pc.
+  set (kk := / (IZR (Zpos (Qden alpha)) * IZR (Zpos D))).
+  assert (Hkk : 0 < kk * kk).
+  { pose proof (IZR_pos_gt D); pose proof (IZR_pos_gt (Qden alpha)).
+    assert (0 < kk) by (apply Rinv_0_lt_compat, Rmult_lt_0_compat; auto). nra. }
   assert (Hcorner : forall i j k, In i [0; 1] -> In j [0; 1] -> In k [0; 1] ->
-    let A := lerp (real a0) (real a1) i in let B := lerp (real b0) (real b1) j in
-    let C := lerp (real c0) (real c1) k in
+    let A := lerp (zreal a0) (zreal a1) i in let B := lerp (zreal b0) (zreal b1) j in
+    let C := lerp (zreal c0) (zreal c1) k in
     cross A B C > 0 /\ test (Q2R t) A B C >= 0 /\ test (Q2R t) B C A >= 0 /\
     test (Q2R t) C A B >= 0).
-  { intros i j k Hi Hj Hk.
-    assert (Pick : forall (P0 P1 : qpoint) r, In r [0; 1] ->
-              exists p, In p [P0; P1] /\ lerp (real P0) (real P1) r = real p).
-    { intros P0 P1 r [<- | [<- | []]]; [exists P0 | exists P1];
-        (split; [simpl; auto | now rewrite ?lerp_0, ?lerp_1]). }
-    destruct (Pick a0 a1 i Hi) as [a [Ha ->]], (Pick b0 b1 j Hj) as [b [Hb ->]],
-      (Pick c0 c1 k Hk) as [c [Hc ->]].
+  { intros i j l Hi Hj Hl.
+    destruct (Ka i Hi) as [a [Ha ->]], (Kb j Hj) as [b [Hb ->]], (Kc l Hl) as [c [Hc ->]].
     rewrite forallb_forall in Hchk; specialize (Hchk a Ha).
     rewrite forallb_forall in Hchk; specialize (Hchk b Hb).
     rewrite forallb_forall in Hchk; specialize (Hchk c Hc).
-    exact (check_corner_real _ _ _ _ Hchk). }
-  set (LA := lerp (real a0) (real a1)); set (LB := lerp (real b0) (real b1));
-    set (LC := lerp (real c0) (real c1)).
+    exact (check_zcorner_real _ _ _ _
+             (zcorner2_sound _ _ _ _ _ _ P0 P1 (Pos2Z.is_pos _) Hchk)). }
+  set (LA := lerp (zreal a0) (zreal a1)); set (LB := lerp (zreal b0) (zreal b1));
+    set (LC := lerp (zreal c0) (zreal c1)).
   assert (Ht0 : 0 <= 0) by lra.
   assert (Hcross : cross (LA xa) (LB xb) (LC xc) > 0).
   { apply (box (fun w => w > 0) (fun x y z => cross (LA x) (LB y) (LC z)) upward_pos);
       auto.
     - intros y z; eapply concave1_ext;
-        [| exact (test_slot1 0 (real a0) (real a1) (LB y) (LC z) Ht0)].
+        [| exact (test_slot1 0 (zreal a0) (zreal a1) (LB y) (LC z) Ht0)].
       intro w; apply cross_test.
-    - intros x z; eapply concave1_ext; [| exact (test_slot2 0 (LA x) (real b0) (real b1) (LC z))].
+    - intros x z; eapply concave1_ext; [| exact (test_slot2 0 (LA x) (zreal b0) (zreal b1) (LC z))].
       intro w; apply cross_test.
-    - intros x y; eapply concave1_ext; [| exact (test_slot3 0 (LA x) (LB y) (real c0) (real c1))].
+    - intros x y; eapply concave1_ext; [| exact (test_slot3 0 (LA x) (LB y) (zreal c0) (zreal c1))].
       intro w; apply cross_test.
     - intros i j k Hi Hj Hk; apply (Hcorner i j k Hi Hj Hk). }
   assert (HA : test (Q2R t) (LA xa) (LB xb) (LC xc) >= 0).
   { apply (box (fun w => w >= 0) (fun x y z => test (Q2R t) (LA x) (LB y) (LC z))
              upward_nonneg); auto.
-    - intros y z; exact (test_slot1 _ (real a0) (real a1) (LB y) (LC z) Ht).
-    - intros x z; exact (test_slot2 _ (LA x) (real b0) (real b1) (LC z)).
-    - intros x y; exact (test_slot3 _ (LA x) (LB y) (real c0) (real c1)).
+    - intros y z; exact (test_slot1 _ (zreal a0) (zreal a1) (LB y) (LC z) Ht).
+    - intros x z; exact (test_slot2 _ (LA x) (zreal b0) (zreal b1) (LC z)).
+    - intros x y; exact (test_slot3 _ (LA x) (LB y) (zreal c0) (zreal c1)).
     - intros i j k Hi Hj Hk; apply (Hcorner i j k Hi Hj Hk). }
   assert (HB : test (Q2R t) (LB xb) (LC xc) (LA xa) >= 0).
   { apply (box (fun w => w >= 0) (fun x y z => test (Q2R t) (LB y) (LC z) (LA x))
              upward_nonneg); auto.
-    - intros y z; exact (test_slot3 _ (LB y) (LC z) (real a0) (real a1)).
-    - intros x z; exact (test_slot1 _ (real b0) (real b1) (LC z) (LA x) Ht).
-    - intros x y; exact (test_slot2 _ (LB y) (real c0) (real c1) (LA x)).
+    - intros y z; exact (test_slot3 _ (LB y) (LC z) (zreal a0) (zreal a1)).
+    - intros x z; exact (test_slot1 _ (zreal b0) (zreal b1) (LC z) (LA x) Ht).
+    - intros x y; exact (test_slot2 _ (LB y) (zreal c0) (zreal c1) (LA x)).
     - intros i j k Hi Hj Hk; apply (Hcorner i j k Hi Hj Hk). }
   assert (HC : test (Q2R t) (LC xc) (LA xa) (LB xb) >= 0).
   { apply (box (fun w => w >= 0) (fun x y z => test (Q2R t) (LC z) (LA x) (LB y))
              upward_nonneg); auto.
-    - intros y z; exact (test_slot2 _ (LC z) (real a0) (real a1) (LB y)).
-    - intros x z; exact (test_slot3 _ (LC z) (LA x) (real b0) (real b1)).
-    - intros x y; exact (test_slot1 _ (real c0) (real c1) (LA x) (LB y) Ht).
+    - intros y z; exact (test_slot2 _ (LC z) (zreal a0) (zreal a1) (LB y)).
+    - intros x z; exact (test_slot3 _ (LC z) (LA x) (zreal b0) (zreal b1)).
+    - intros x y; exact (test_slot1 _ (zreal c0) (zreal c1) (LA x) (LB y) Ht).
     - intros i j k Hi Hj Hk; apply (Hcorner i j k Hi Hj Hk). }
+  assert (Sx : forall A B C, cross A B C > 0 -> cross (scale kk A) (scale kk B) (scale kk C) > 0)
+    by (intros; rewrite cross_scale; apply Rmult_lt_0_compat; lra).
+  assert (St : forall A B C, test (Q2R t) A B C >= 0 ->
+                 test (Q2R t) (scale kk A) (scale kk B) (scale kk C) >= 0)
+    by (intros; rewrite test_scale; apply Rle_ge, Rmult_le_pos; lra).
   unfold good_triangle; repeat split.
-  - exact Hcross.
-  - exact (angle_ge _ _ _ _ _ Hth Htan Hcross HA).
-  - apply (angle_ge _ _ _ _ _ Hth Htan); [rewrite cross_rot; exact Hcross | exact HB].
-  - apply (angle_ge _ _ _ _ _ Hth Htan); [rewrite <- cross_rot; exact Hcross | exact HC].
+  - exact (Sx _ _ _ Hcross).
+  - exact (angle_ge _ _ _ _ _ Hth Htan (Sx _ _ _ Hcross) (St _ _ _ HA)).
+  - apply (angle_ge _ _ _ _ _ Hth Htan); [apply Sx; rewrite cross_rot; exact Hcross |].
+    exact (St _ _ _ HB).
+  - apply (angle_ge _ _ _ _ _ Hth Htan); [apply Sx; rewrite <- cross_rot; exact Hcross |].
+    exact (St _ _ _ HC).
 Qed.
 
 Lemma theta_range theta :
@@ -678,20 +930,44 @@ Proof.
     apply (in_map (fun vc => (va, vb, vc)) _ _ Hc).
 Qed.
 
+(** The property the theorem states of one output triangle: good at every position. *)
+Definition tri_good (alpha theta : Q) (tri : triangle) : Prop :=
+  match tri with
+  | (va, vb, vc) => forall xa xb xc, 0 <= xa <= 1 -> 0 <= xb <= 1 -> 0 <= xc <= 1 ->
+      good_triangle theta (position alpha va xa) (position alpha vb xb) (position alpha vc xc)
+  end.
+
+Lemma tri_good_rot alpha theta tri : tri_good alpha theta tri -> tri_good alpha theta (rot tri).
+Proof.
+  destruct tri as [[va vb] vc]; simpl; intros H xb xc xa Ib Ic Ia.
+  destruct (H xa xb xc Ia Ib Ic) as [Hx [H1 [H2 H3]]].
+  unfold good_triangle; rewrite cross_rot; auto.
+Qed.
+
+Lemma case_ok_check alpha t k : case_ok alpha t k = true -> check_triangle alpha t (case_tri k) = true.
+Proof. destruct k as [[a b] c]; unfold case_ok; rewrite !andb_true_iff; tauto. Qed.
+
 (** The checker is sound: [check = true] and [tan theta <= t] give the theorem. *)
-Theorem check_sound keep alpha theta t configurations :
-  check keep alpha theta t configurations = true ->
+Theorem check_sound keep alpha theta t configurations cases :
+  check keep alpha theta t configurations cases = true ->
   tan (Q2R theta * PI / 180) <= Q2R t ->
   min_angle_theorem keep alpha theta configurations.
 Proof.
-  unfold check; rewrite !andb_true_iff; intros [[[H0 H90] Ht] Hall] Htan.
+  unfold check; rewrite !andb_true_iff; intros [[[[H0 H90] Ht] Hcases] Hall] Htan.
   apply Qle_bool_iff, Qle_Rle in Ht; rewrite Q2R_0 in Ht.
+  assert (Hth : 0 < Q2R theta * PI / 180 < PI / 2) by (apply theta_range; auto).
+  assert (Hgood : forall k, In k cases -> tri_good alpha theta (case_tri k)).
+  { intros k Hk; rewrite forallb_forall in Hcases; pose proof (case_ok_check _ _ _ (Hcases k Hk)) as Hc.
+    destruct (case_tri k) as [[va vb] vc]; intros xa xb xc Ia Ib Ic.
+    exact (triangle_good alpha theta t va vb vc xa xb xc Hth Htan Ht Hc Ia Ib Ic). }
+  assert (Htab : ctable_ok (tri_good alpha theta) (case_table cases)).
+  { apply case_table_ok; intros k Hk; pose proof (Hgood k Hk) as G.
+    pose proof (tri_good_rot _ _ _ G) as G1; pose proof (tri_good_rot _ _ _ G1) as G2; auto. }
   intros c Hc s Hs ra rb rc Hr va vb vc Ha Hb Hc' xa xb xc Ia Ib Ic.
-  apply (triangle_good alpha theta t); auto; [apply theta_range; auto |].
   destruct (in_slots keep c s ra rb rc va vb vc Hs Hr Ha Hb Hc') as [Hx Htri].
-  apply (fold_configs_ok keep alpha t configurations
-           (PositiveMap.empty _, PositiveMap.empty _, true) ltac:(split; intros k x;
-             simpl; rewrite PositiveMap.gempty; discriminate) Hall c _ _ Hc Hx Htri).
+  refine (fold_configs_ok (tri_good alpha theta) keep (case_table cases) configurations
+            (PositiveMap.empty _, true) Htab _ Hall c _ (va, vb, vc) Hc Hx Htri xa xb xc Ia Ib Ic).
+  intros k x Hk; cbn [fst] in Hk; rewrite PositiveMap.gempty in Hk; discriminate.
 Qed.
 
 (** No quadrilateral of the stencil falls through [split_quad] unsplit: every pattern

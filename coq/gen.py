@@ -5,12 +5,16 @@ Usage: ``python3 coq/gen.py CERTIFICATE.json OUT_DIR`` writes ``OUT_DIR/<name>.v
 name is the file's stem with ``-`` and ``.`` as ``_``) and prints its path.
 
 The translation is part of the trusted base, so it is literal: alpha, the threshold's
-degrees and tangent, the all-zero policy, and each configuration's triangle and edge lists
-are copied as exact rationals ``p # q``, in the JSON's order; nothing is computed (an edge
-list that occurs more than once is written once, as a named definition).  The
-case list is not read: Coq derives the output triangles from the configurations.  Only
-the standard model is translated (the stencil and quad rule of ``Spec.v``); any other
-model is refused.  Standard library only.
+degrees and tangent, the all-zero policy, each configuration's triangle and edge lists,
+and each case's three vertices (kind, point, warp edge or far end, and segment) are copied
+as exact rationals ``p # q``, in the JSON's order; nothing is computed (each distinct
+point and each distinct edge list is written once, as a named definition, which makes the
+file several times faster for Coq to read).  Coq checks the case list as written: every
+output triangle it derives from the configurations must be a listed case, and every
+listed case's segments must be alpha's.  Other top-level keys (``sha256``, ``bound``,
+``upper``, ...) are not read; the header quotes the sha256 as given.  Only the standard
+model is translated (the stencil and quad rule of ``Spec.v``); any other model is
+refused.  Standard library only.
 """
 from __future__ import annotations
 
@@ -49,15 +53,50 @@ def pt(p) -> str:
     return f"({q(p[0])}, {q(p[1])})"
 
 
-def config(c, lists: dict) -> str:
-    """``Config p0 p1 p2 E_i E_j E_k``; each distinct edge list is written once, as a
-    definition ``E_n`` (``lists`` maps its Coq text to its name, in order of first use)."""
+def named(table: dict, text: str, prefix: str) -> str:
+    """The name of ``text`` in ``table`` (its Coq text to its name, in order of first
+    use), ``prefix`` and a number for a text met for the first time."""
+    return table.setdefault(text, f"{prefix}{len(table)}")
+
+
+def config(c, lists: dict, points: dict) -> str:
+    """``Config P_a P_b P_c E_i E_j E_k``; each distinct point is written once, as a
+    definition ``P_n`` (``points``), and each distinct edge list of point names once, as
+    ``E_n`` (``lists``)."""
     tri, edges = c["triangle"], c["edges"]
     if len(tri) != 3 or len(edges) != 3 or not all(isinstance(es, list) for es in edges):
         raise Refused(f"configuration {c.get('id')}: not three vertices with edge lists")
-    names = [lists.setdefault("[" + "; ".join(pt(e) for e in es) + "]", f"E{len(lists)}")
+    names = [named(lists, "[" + "; ".join(named(points, pt(e), "P") for e in es) + "]", "E")
              for es in edges]
-    return "Config " + " ".join(pt(p) for p in tri) + " " + " ".join(names)
+    return ("Config " + " ".join(named(points, pt(p), "P") for p in tri) + " "
+            + " ".join(names))
+
+
+KIND_KEYS = {"fixed": ("point",), "warp": ("point", "edge"), "cut": ("point", "to")}
+KIND_NAMES = {"fixed": "LFixed", "warp": "LWarp", "cut": "LCut"}
+
+
+def vertex(v, points: dict) -> str:
+    """A case vertex as the certificate writes it: ``LFixed P S0 S1`` (its point),
+    ``LWarp P E S0 S1`` (its point and warp edge) or ``LCut P Q S0 S1`` (the edge from
+    its point to ``to``), then its segment's two ends; each point named as in
+    :func:`config`."""
+    kind = v.get("kind") if isinstance(v, dict) else None
+    if kind not in KIND_KEYS:
+        raise Refused(f"{v!r} is not a case vertex (kind fixed, warp or cut)")
+    seg = v["segment"]
+    if not isinstance(seg, list) or len(seg) != 2:
+        raise Refused(f"{seg!r} is not a segment of two points")
+    return (KIND_NAMES[kind] + " "
+            + " ".join(named(points, pt(p), "P") for p in [v[k] for k in KIND_KEYS[kind]] + seg))
+
+
+def case(k, points: dict) -> str:
+    """``(vertex, vertex, vertex)``: a case's three vertices, in the JSON's order."""
+    vs = k.get("vertices") if isinstance(k, dict) else None
+    if not isinstance(vs, list) or len(vs) != 3:
+        raise Refused(f"case {k.get('id') if isinstance(k, dict) else k!r}: not three vertices")
+    return "(" + ", ".join(vertex(v, points) for v in vs) + ")"
 
 
 def theorem_name(path: Path) -> str:
@@ -78,14 +117,16 @@ def translate(cert: dict, name: str, source: str) -> str:
         raise Refused("model: all_zero is neither drop nor keep")
     keep = "true" if model["all_zero"] == "keep" else "false"
     lists: dict = {}
-    configs = ";\n  ".join(config(c, lists) for c in cert["configurations"])
+    points: dict = {}
+    configs = ";\n  ".join(config(c, lists, points) for c in cert["configurations"])
+    cases = ";\n  ".join(case(k, points) for k in cert["cases"])
+    point_defs = "\n".join(f"Definition {n} : qpoint := {text}." for text, n in points.items())
     edge_lists = "\n".join(f"Definition {n} : list qpoint := {text}." for text, n in lists.items())
     return f"""(* Generated by coq/gen.py from {source} (sha256 {cert.get('sha256')}).
    The data below is the certificate's, copied literally; the theorem is stated with the
    definitions of Spec.v and proven by Check.check_sound. *)
 From Coq Require Import Reals QArith List.
-From Interval Require Import Tactic.
-From GradedMesh Require Import Spec Check.
+From GradedMesh Require Import Spec Check Tangent.
 Import ListNotations.
 Open Scope Q_scope.
 
@@ -94,17 +135,22 @@ Definition alpha : Q := {q(model["alpha"])}.
 Definition theta : Q := {q(cert["threshold"]["degrees"])}.
 Definition t : Q := {q(cert["threshold"]["tangent"])}.
 
+{point_defs}
+
 {edge_lists}
 
 Definition configurations : list config := [
   {configs}].
 
+Definition cases : list lcase := [
+  {cases}].
+
 Open Scope R_scope.
 
 Lemma tangent : tan (Q2R theta * PI / 180) <= Q2R t.
-Proof. unfold Q2R, theta, t, Qnum, Qden. interval with (i_prec 100). Qed.
+Proof. apply tan_check_sound; vm_cast_no_check (eq_refl true). Qed.
 
-Lemma checked : check keep_all_zero alpha theta t configurations = true.
+Lemma checked : check keep_all_zero alpha theta t configurations cases = true.
 Proof. vm_cast_no_check (eq_refl true). Qed.
 
 (** For each configuration, each sign pattern, each output triangle of the stencil, each
@@ -123,7 +169,7 @@ Theorem {name} :
   angle A B C >= Q2R theta * PI / 180 /\\
   angle B C A >= Q2R theta * PI / 180 /\\
   angle C A B >= Q2R theta * PI / 180.
-Proof. exact (check_sound keep_all_zero alpha theta t configurations checked tangent). Qed.
+Proof. exact (check_sound keep_all_zero alpha theta t configurations cases checked tangent). Qed.
 
 (** The same for every configuration the mesher meets, under the hypothesis that the
     list is complete (Spec.complete; not proven in Coq). *)
