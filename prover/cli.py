@@ -108,8 +108,9 @@ def main(argv=None) -> int:
         args = parser.parse_args(argv)
     except SystemExit as e:
         return 2 if e.code else 0
+    from .variant_summary import SummaryError
     try:
         return args.func(args)
-    except UsageError as e:
+    except (UsageError, SummaryError) as e:
         print(f"prover: error: {e}", file=sys.stderr)
         return 2

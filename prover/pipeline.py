@@ -172,6 +172,13 @@ def prove_mode(mode: str, outdir: Path, quiet: bool, warps=WARPS) -> Run:
 CHECKER = Path(__file__).resolve().parent.parent / "certificates" / "check.py"
 
 
+def _shown(path: Path) -> str:
+    """``path`` relative to the working directory when it lies below it (as the checker
+    prints it), else as given."""
+    p = Path(path).resolve()
+    return str(p.relative_to(Path.cwd())) if p.is_relative_to(Path.cwd()) else str(path)
+
+
 class Checks:
     """The independent checker (``certificates/check.py``), started on each task's
     certificates as soon as the task is done, so that it overlaps the rest of the run:
@@ -188,7 +195,7 @@ class Checks:
 
     def _run(self, paths):
         import subprocess
-        proc = subprocess.run([sys.executable, str(self.checker), *map(str, paths)],
+        proc = subprocess.run([sys.executable, str(self.checker), *map(_shown, paths)],
                               capture_output=True, text=True)
         return proc.returncode, proc.stdout + proc.stderr
 
@@ -218,7 +225,14 @@ def prove(outdir: Path, quiet: bool = False, out=sys.stdout, jobs: int = 2,
     parallel when ``jobs > 1``; a mode's rules share its enumeration), then the report (written when the standard rule
     is among ``warps``); with ``check``, the independent checker on every certificate as
     soon as its task is done, overlapping the rest (``Run.check_status`` is its worst exit
-    status)."""
+    status).  A variant the run does not prove is reported from its stored summary,
+    which is checked first (:class:`prover.variant_summary.SummaryError` before any
+    work when it does not describe the certificates beside it)."""
+    if STANDARD in warps:
+        from . import variant_summary
+        for warp in WARPS:
+            if warp not in warps:
+                variant_summary.load(outdir, warp)
     outdir.mkdir(parents=True, exist_ok=True)
     for warp in warps:
         variant_dir(outdir, warp).mkdir(exist_ok=True)

@@ -65,3 +65,22 @@ def test_bound_command(capsys):
     assert ">= 5.659893 deg" in capsys.readouterr().out
     assert main(["bound", "0.45"]) == 0
     assert "no positive bound" in capsys.readouterr().out
+
+
+def test_prove_refuses_a_stale_variant_summary_before_any_work(tmp_path, capsys):
+    """``prove --warp standard`` reports the variant from its stored summary; a summary
+    whose certificates are missing, or that is not JSON, is one error line and exit 2,
+    before anything is proved or written."""
+    from pathlib import Path
+    committed = Path(__file__).resolve().parent.parent / "certificates" / "paper-long-edge"
+    folder = tmp_path / "paper-long-edge"
+    folder.mkdir()
+    (folder / "summary.json").write_text((committed / "summary.json").read_text())
+    assert main(["prove", "--warp", "standard", "--quiet", "--outdir", str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("prover: error: ") and "missing or differs" in err
+    assert "Traceback" not in err and len(err.strip().splitlines()) == 1
+    assert sorted(p.name for p in tmp_path.rglob("*")) == ["paper-long-edge", "summary.json"]
+    (folder / "summary.json").write_text("{not json")
+    assert main(["prove", "--warp", "standard", "--quiet", "--outdir", str(tmp_path)]) == 2
+    assert "unreadable variant summary" in capsys.readouterr().err
