@@ -111,18 +111,22 @@ def _decimals(lo: Fraction, hi: Fraction, digits: int) -> tuple:
     return decimal(round_down(lo, digits), digits), decimal(round_up(hi, digits), digits)
 
 
+def _vertex_json(d, seg, den: int) -> dict:
+    """One vertex of a case: its descriptor ``d`` and its segment ``seg`` (integer ends
+    over ``den``)."""
+    v = {"kind": d[0], "point": point_json(d[1])}
+    if d[0] == "warp":
+        v["edge"] = point_json(d[2])
+    elif d[0] == "cut":
+        v["to"] = point_json(d[2])
+    v["segment"] = [[ratio_str(x, den), ratio_str(y, den)] for (x, y) in seg]
+    return v
+
+
 def case_json(key, alpha: Fraction, witness) -> dict:
     den = alpha.denominator * UNIT
     ends = scaled_endpoints(key, alpha)
-    verts = []
-    for d, seg in zip(key, ends):
-        v = {"kind": d[0], "point": point_json(d[1])}
-        if d[0] == "warp":
-            v["edge"] = point_json(d[2])
-        elif d[0] == "cut":
-            v["to"] = point_json(d[2])
-        v["segment"] = [[ratio_str(x, den), ratio_str(y, den)] for (x, y) in seg]
-        verts.append(v)
+    verts = [_vertex_json(d, seg, den) for d, seg in zip(key, ends)]
     return {"id": case_id(key), "vertices": verts,
             "witness": {"corner": list(witness.corner), "vertex": witness.vertex,
                         "angle_degrees": _decimal_pair(*witness.enclosure)}}
@@ -223,14 +227,7 @@ def _config_text(config) -> str:
 @lru_cache(maxsize=1 << 14)
 def _vertex_text(d, alpha: Fraction) -> str:
     """One vertex of a case row (compact sorted JSON): :func:`case_json`'s entry."""
-    den = alpha.denominator * UNIT
-    seg = scaled_endpoints((d,), alpha)[0]
-    v = {"kind": d[0], "point": point_json(d[1])}
-    if d[0] == "warp":
-        v["edge"] = point_json(d[2])
-    elif d[0] == "cut":
-        v["to"] = point_json(d[2])
-    v["segment"] = [[ratio_str(x, den), ratio_str(y, den)] for (x, y) in seg]
+    v = _vertex_json(d, scaled_endpoints((d,), alpha)[0], alpha.denominator * UNIT)
     return json.dumps(v, sort_keys=True, separators=(",", ":"))
 
 
