@@ -208,14 +208,14 @@ def by_diagonal(mode: str, warp: str = STANDARD) -> dict:
     return _BY_DIAGONAL[key]
 
 
-def standard_by_diagonal(mode: str, diagonal: str) -> list:
-    """The standard rule's configurations under ``mode`` with every unsplit leaf on
-    ``diagonal``: from a cached long-edge walk of the mode (:func:`without_long`) when
-    there is one, else from a cached standard walk."""
+def standard_by_diagonal(mode: str, diagonal: str | None = None) -> tuple[list, dict]:
+    """The standard rule's ``(configs, stats)`` under ``mode`` with every unsplit leaf on
+    ``diagonal`` (``None``: either): from a cached long-edge walk of the mode
+    (:func:`without_long`) when there is one, else from a cached standard walk."""
     for (m, w), found in _BY_DIAGONAL.items():
         if m == mode and check_warp(w).long:
-            return without_long(*found[diagonal])[0]
-    return by_diagonal(mode)[diagonal][0]
+            return without_long(*found[diagonal])
+    return by_diagonal(mode)[diagonal]
 
 
 def without_long(configs, stats) -> tuple[list[Configuration], dict]:

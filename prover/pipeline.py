@@ -11,7 +11,7 @@ from pathlib import Path
 from . import certificate
 from .cases import CaseSet
 from .certify import certify
-from .enumeration import by_diagonal, enumerate_configurations, without_long
+from .enumeration import by_diagonal, enumerate_configurations, standard_by_diagonal
 from .neighbourhood import BALANCE_MODES
 from .progress import Progress
 from .search import AlphaSearch
@@ -42,17 +42,15 @@ _ENUMERATED: dict = {}              # (mode, warp) -> (configs, stats)
 
 def enumeration(mode: str, warp: str = STANDARD):
     """Cached ``(configs, stats)`` of :func:`enumerate_configurations`; the standard
-    rule's is derived (:func:`prover.enumeration.without_long`) from a long-edge
+    rule's is derived (:func:`prover.enumeration.standard_by_diagonal`) from a long-edge
     reading's of the same mode when that one is cached already.  The standard and
     long-edge walks also enumerate, in the same walk, the configurations with a single
     diagonal (:func:`prover.enumeration.by_diagonal`, for :mod:`prover.single_diagonal`)."""
     got = _ENUMERATED.get((mode, warp))
     if got is None:
-        other = next((v for (m, w), v in _ENUMERATED.items()
-                      if m == mode and READINGS[w].long), None)
         got = _ENUMERATED[(mode, warp)] = (
-            without_long(*other) if warp == STANDARD and other else
-            by_diagonal(mode, warp)[None] if READINGS[warp].long or warp == STANDARD else
+            standard_by_diagonal(mode) if warp == STANDARD else
+            by_diagonal(mode, warp)[None] if READINGS[warp].long else
             enumerate_configurations(mode, warp))
     return got
 

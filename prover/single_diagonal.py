@@ -43,7 +43,7 @@ def realisable(mode: str) -> frozenset:
     diagonal (``d0`` everywhere, or ``d1`` everywhere)."""
     out = set()
     for d in DIAGONALS:
-        out.update(standard_by_diagonal(mode, d))
+        out.update(standard_by_diagonal(mode, d)[0])
     return frozenset(out)
 
 
