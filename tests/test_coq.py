@@ -4,24 +4,27 @@ Without Coq (``coqc``) the Coq tests skip, except under ``CI=true``, where they 
 installs Coq first (``.ci/run``).  The translation
 (``coq/gen.py``) and the axiom filter of ``coq/run.py`` are tested without Coq.
 
-The default suite runs coq/run.py once (``batch``) over the default certificate (corner,
-drop, alpha = 0.309017), which must verify, and tampered copies that must not: a
-sub-certificate (configurations removed: lemma complete), a case removed (lemma
-checked_cover), the balance relabelled (lemma complete), Coq text in sha256 (refused) and
-in the file name (the false bound fails), a false twin with the default certificate's
-file name (the two builds are separate), the largest angle lowered below the true one
-(lemma checked_upper; with the cotangent kept, lemma cotangent), and bounds within 1e-12 deg
-of the true extremes, true at alpha but thinner than the box of segments the corner tests
-run over (lemmas checked_cases and checked_upper); for upper_single_diagonal, a
-sub-certificate whose key Coq checks and passes, the key lowered below its true largest
-angle (lemma checked_upper_single_diagonal; with the cotangent kept, lemma
-cotangent_single_diagonal) and the default certificate with one configuration removed
-from the key's list (lemma complete_single_diagonal).  It also checks the Coq
-stencil and the count of balanced windows against the exact checker's, and the mode
-lists of ``coq/modes.py`` (and their single-diagonal lists) against the committed
-certificates' configuration counts.  The slow tests check every committed
-certificate, the default certificate with one configuration removed, with none and with
-its edge lists emptied (lemma complete), and tampered copies of a larger sub-certificate.
+The default suite runs coq/run.py once (``batch``, the corner libraries only) over the
+default certificate (corner, drop, alpha = 0.309017), which must verify, and tampered
+copies that must not: a sub-certificate (configurations removed: lemma complete), a case
+removed (lemma checked_cover), Coq text in sha256 (refused) and in the file name (the
+false bound fails), a false twin with the default certificate's file name (the two builds
+are separate), the largest angle lowered below the true one (lemma checked_upper; with
+the cotangent kept, lemma cotangent), and bounds within 1e-12 deg of the true extremes,
+true at alpha but thinner than the box of segments the corner tests run over (lemmas
+checked_cases and checked_upper); for upper_single_diagonal, a sub-certificate whose key
+Coq checks and passes, the key lowered below its true largest angle (lemma
+checked_upper_single_diagonal; with the cotangent kept, lemma cotangent_single_diagonal)
+and the default certificate with one configuration removed from the key's list (lemma
+complete_single_diagonal).  It also checks, against the library that run compiled, the
+Coq stencil and the count of balanced windows against the exact checker's, and without
+Coq that the balance label is the mode the generated theorem states and proves
+completeness against.  The slow tests check every committed certificate (both modes'
+libraries), the default certificate relabelled edge (lemma complete), the mode lists of
+``coq/modes.py`` (and their single-diagonal lists) against the committed certificates'
+configuration counts, the default certificate with one configuration removed, with none
+and with its edge lists emptied (lemma complete), and tampered copies of a larger
+sub-certificate.
 """
 from __future__ import annotations
 
@@ -65,10 +68,9 @@ def coq():
 
 @pytest.fixture(scope="module")
 def build(tmp_path_factory, coq):
-    """One build directory per module, with Spec.v and Check.v compiled."""
-    d = tmp_path_factory.mktemp("coq")
-    assert run.compile_library(d) is None
-    return d
+    """The parent folder of the slow tests' runs of coq/run.py (each run compiles the
+    library in a fresh folder of its own)."""
+    return tmp_path_factory.mktemp("coq")
 
 
 def run_coq(build: Path, *paths: Path) -> tuple[int, str]:
@@ -398,9 +400,10 @@ def test_mode_lists_are_the_enumeration():
         assert single == {len(modes.mode_configs(mode, single=True))}
 
 
-def test_stencil_is_the_checkers(build):
+def test_stencil_is_the_checkers(batch, tmp_path):
     """Spec.v's stencil gives, pattern by pattern, the triangles of check.py's; Coq's
-    enumeration of balanced windows finds as many as the checker's (324 and 527)."""
+    enumeration of balanced windows finds as many as the checker's (324 and 527).  The
+    goals are compiled against the library the batch's run compiled (``lib``)."""
     goals = []
     for keep in (False, True):
         rows = [f"[{'; '.join(coq_refs(r) for r in check.stencil(s, keep))}]"
@@ -411,10 +414,10 @@ def test_stencil_is_the_checkers(build):
     counts = [len(check.window_neighbourhoods(m)) for m in ("corner", "edge")]
     goals.append(f"Goal (length (enum_windows Corner), length (enum_windows Edge)) = "
                  f"({counts[0]}, {counts[1]})%nat.\nProof. vm_compute. reflexivity. Qed.\n")
-    (build / "StencilAgrees.v").write_text(
+    (tmp_path / "StencilAgrees.v").write_text(
         "From Coq Require Import List.\nFrom GradedMesh Require Import Spec Window.\n"
         "Import ListNotations.\n" + "".join(goals))
-    done = run.coqc(build, "StencilAgrees.v")
+    done = run.coqc(tmp_path, "StencilAgrees.v", batch["lib"])
     assert done.returncode == 0, done.stdout + done.stderr
 
 
@@ -443,8 +446,10 @@ def batch(coq, tmp_path_factory):
     """One run of coq/run.py (-j 2) over the default certificate and the tampered copies
     of the default suite: a sub-certificate (configurations removed) and one with a case
     removed, the payload in sha256 and in the file name, two certificates with one stem
-    (the genuine one a copy of the default certificate), the balance relabelled, and a
-    sub-certificate with a case of the largest angle, as given and with upper lowered."""
+    (the genuine one a copy of the default certificate), and a sub-certificate with a
+    case of the largest angle, as given and with upper lowered.  All are corner
+    certificates, so the run builds the corner libraries only; ``lib`` is the folder
+    where it compiled the base library."""
     tmp = tmp_path_factory.mktemp("batch")
     base = sub_certificate(limiting=1, others=0)
     assert len(base["configurations"]) == 1 and base["cases"]
@@ -470,10 +475,6 @@ def batch(coq, tmp_path_factory):
     paths.update(write_variants(base, tmp, [("thin_lower", thin_lower)]))
     witness = sub_certificate_with_case(load()["upper"]["witness"]["case"])
     paths.update(write_variants(witness, tmp, [("thin_upper", thin_upper)]))
-    relabelled = load()
-    relabelled["model"]["balance"] = "edge"
-    paths["relabelled"] = tmp / "relabelled.json"
-    paths["relabelled"].write_text(json.dumps(relabelled))
     paths.update(write_variants(load(), tmp, [("single_removed", remove_single)]))
     # the false twin has the default certificate's file name, in another folder
     cert = copy.deepcopy(base)
@@ -486,7 +487,9 @@ def batch(coq, tmp_path_factory):
     order = [paths["stem_false"], DEFAULT] + [
         p for n, p in paths.items() if not n.startswith("stem")]
     code, out = run_coq(tmp / "build", *order)
-    return {"code": code, "out": out, "paths": paths}
+    folders = re.findall(r"COQ build folder of this run: (.*)", out)
+    assert len(folders) == 1, out
+    return {"code": code, "out": out, "paths": paths, "lib": Path(folders[0]) / "lib"}
 
 
 def sub_certificate_with_case(case_id: str, among=None) -> dict:
@@ -745,11 +748,42 @@ def test_margin_thinner_than_the_box_fails(batch):
         assert f"COQ VERIFIED {paths[name]}" not in out
 
 
-def test_relabelled_balance_fails_in_coq(batch):
+def test_relabelled_translation_binds_the_mode():
+    """The balance label is what the generated file states and proves against: the
+    default certificate (corner) relabelled edge imports the edge libraries, states the
+    theorem for ``Edge`` and checks lemma complete (and complete_single_diagonal)
+    against ``ModeEdge.configs`` (``ModeEdgeSingle.configs``), and nothing else of the
+    text changes."""
+    cert = load()
+    relabelled = copy.deepcopy(cert)
+    relabelled["model"]["balance"] = "edge"
+    corner, edge = (gen.translate(c, "x", DIGEST) for c in (cert, relabelled))
+    for text, m in ((corner, "Corner"), (edge, "Edge")):
+        assert f"Definition mode : balance := {m}." in text
+        assert f"From GradedMesh Require Mode{m} Mode{m}Single." in text
+        assert f"Lemma complete : listed_all Mode{m}.configs configurations = true." in text
+        assert f"  listed_all Mode{m}Single.configs single_configurations = true." in text
+    lines = [(a, b) for a, b in zip(corner.splitlines(), edge.splitlines()) if a != b]
+    assert len(corner.splitlines()) == len(edge.splitlines())
+    assert lines and all(a.replace("Corner", "Edge") == b for a, b in lines), lines
+
+
+# Covered in make test by test_relabelled_translation_binds_the_mode (the label is the
+# theorem's mode and the list lemma complete reads), test_removed_configurations_fail_in_coq
+# (lemma complete fails when the mode's list is not all listed) and, in the exact checker,
+# test_checker.py::test_the_balance_mode_is_checked; this run builds the edge libraries
+# (about 45 s of processor time) and a full certificate for it alone.
+@pytest.mark.slow
+def test_relabelled_balance_fails_in_coq(build, tmp_path):
     """The default certificate (corner balance) relabelled edge: its configurations are
     not those of the edge-balanced windows, and lemma complete fails."""
-    out, paths = batch["out"], batch["paths"]
-    assert "in lemma complete (" in failed_line(out, paths["relabelled"]), out
+    relabelled = load()
+    relabelled["model"]["balance"] = "edge"
+    path = tmp_path / "relabelled.json"
+    path.write_text(json.dumps(relabelled))
+    code, out = run_coq(build, path)
+    assert code == 1, out
+    assert "in lemma complete (" in failed_line(out, path), out
 
 
 def test_single_diagonal_in_coq(batch):
