@@ -234,12 +234,19 @@ class Certified:
 
 
 @lru_cache(maxsize=None)
+def committed(path: Path) -> dict:
+    """A committed certificate's JSON, parsed once per test process (several modules
+    choose their parameters from the same files; treat it as read-only)."""
+    return json.loads(Path(path).read_text())
+
+
+@lru_cache(maxsize=None)
 def certificates() -> tuple:
     """Every ``certificates/*.json``, read by its ``model``, ``bound`` and ``upper`` keys
     only (once)."""
     out = []
     for path in sorted(CERT_DIR.glob("*.json")):
-        obj = json.loads(path.read_text())
+        obj = committed(path)
         model, bound = obj["model"], obj["bound"]
         out.append(Certified(path.name, Fraction(model["alpha"]), model["balance"],
                              model["all_zero"] == "keep", Fraction(bound["degrees"]),

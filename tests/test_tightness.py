@@ -24,6 +24,7 @@ import numpy as np
 import pytest
 
 import mesher
+from strategies import committed
 
 CERTS = Path(__file__).resolve().parent.parent / "certificates"
 LIMITING_KEY = [["cut", "1", "0", "1/2", "1/2"], ["warp", "0", "0", "-1", "1"], ["fixed", "1", "0"]]
@@ -49,7 +50,7 @@ def certificates_with(key, pattern="*-alpha-*.json"):
 def _certificates_with(key, pattern):
     out = []
     for path in sorted(CERTS.glob(pattern)):
-        cert = json.loads(path.read_text())
+        cert = committed(path)
         bound = Fraction(cert["bound"]["degrees"])
         for case in cert["cases"]:
             k = [[v["kind"], *v["point"], *(v.get("edge") or v.get("to") or [])]

@@ -18,19 +18,19 @@ sound, not tight for it (see certificates/REPORT.md).
 """
 from __future__ import annotations
 
-import json
 from fractions import Fraction
 
 import numpy as np
 import pytest
 
+from strategies import committed
 from test_tightness import CERTS, Background
 
 
 def _certificates():
     out = []
     for path in sorted(CERTS.glob("*-alpha-*.json")):
-        cert = json.loads(path.read_text())
+        cert = committed(path)
         if "upper" in cert:
             out.append((path.name, cert))
     return out
