@@ -9,6 +9,8 @@ straight polygon sides), and a deterministic result.
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
@@ -190,6 +192,25 @@ def test_a_corner_that_cannot_be_kept_is_reported():
         m = mesher.mesh(d, d.bbox, 0.1, corners=[(0.0, 0.0)])
     assert m.stats["corners_missed"] == [[0.0, 0.0]]
     _floor_exact(m)
+
+
+SPIKE = [[0.375, 0.0], [0.3125, 6.874340878330811e-39], [0.3124999994179234, 1.9073486316282622e-05],
+         [0.37499928474449007, 0.0007324214093388015], [0.02210537552115716, 0.311717183313767],
+         [-0.130045886420982, 0.28415544588302555], [0.0886444329572582, -0.2996638358322308]]
+
+
+def test_corner_moves_that_would_fold_a_thin_spike_are_refused():
+    """Found by Hypothesis: a spike thinner than a leaf, whose corners pull boundary vertices
+    across each other.  Each move passed the floor locally, the whole-mesh fold check then
+    raised an internal error; the folding moves are now undone (the corners reported
+    missed) and the mesh keeps the floor with no fold."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", CornerWarning)
+        m = mesher.mesh(shapes.polygon(SPIKE), (-1, -1, 1, 1), 0.015625, alpha=0.309017,
+                        balance="corner", keep_all_zero=False)
+    _floor_exact(m)
+    assert len(m.stats["corners_missed"]) == 4   # the spike's four (measured)
+    assert m.stats["corners"] == len(SPIKE)
 
 
 def test_bad_arguments():

@@ -8,7 +8,8 @@ after the mesh is built the nearest boundary vertex is moved exactly onto it.  A
 kept only if every triangle around the moved vertex keeps every angle at least the
 certified bound, decided exactly on the float64 coordinates
 (:func:`mesher.tri.verify.failing_triangles`); otherwise the next nearest boundary vertex
-(up to :data:`TRIES`) is tried.  Corners that no vertex can take are reported
+(up to :data:`TRIES`) is tried; moves that fold the mesh as a whole (across a gap
+thinner than a leaf) are undone.  Corners that no vertex can take are reported
 (``mesh.stats["corners_missed"]`` and a :class:`CornerWarning`), never forced.  Moves are
 vectorized over corners; corners whose moves would touch a common triangle wait for the
 next round.
@@ -30,7 +31,7 @@ import numpy as np
 
 from .boundary import boundary_halfedges
 from ..core.errors import MeshError
-from .optimize import _floor_ok, _stars, _topology
+from .optimize import _floor_ok, _stars, _topology, fold_vertices
 
 __all__ = ["check_corners", "snap_corners", "edge_tags", "CornerWarning", "TRIES", "MAX_TAG_SEGMENTS"]
 
@@ -151,7 +152,22 @@ def snap_corners(points: np.ndarray, triangles: np.ndarray, corners: np.ndarray,
             at[c[go]] = v[go]
             fixed[v[go]] = True
             c, v = c[clash], v[clash]
-    return pts, at, fixed
+    return _undo_folds(np.asarray(points, dtype=np.float64), pts, triangles, at, fixed)
+
+
+def _undo_folds(before, pts, triangles, at, fixed):
+    """Moves that passed the floor locally can still fold the mesh across a gap thinner
+    than a leaf (a spike's two sides pulled across each other): the moved vertices at a
+    fold (:func:`mesher.tri.optimize.fold_vertices`) go back, their corners count as
+    missed.  Each round undoes at least one move and the unmoved mesh has no fold, so
+    this ends."""
+    while True:
+        bad = fold_vertices(before, pts, triangles)
+        if bad.size == 0:
+            return pts, at, fixed
+        pts[bad] = before[bad]
+        at[np.isin(at, bad)] = -1
+        fixed[bad] = False
 
 
 def _follows_boundary(pts, c, prev, nxt, evaluate, origin) -> np.ndarray:
@@ -171,7 +187,7 @@ def report_missed(missed: np.ndarray, h_min: float) -> None:
         shown = ", ".join(f"({x:.6g}, {y:.6g})" for x, y in missed[:5].tolist())
         more = f" and {missed.shape[0] - 5} more" if missed.shape[0] > 5 else ""
         warnings.warn(f"{missed.shape[0]} corner(s) not kept exactly (no nearby boundary vertex can "
-                      f"move there keeping the certified angle bound and following the boundary): {shown}{more}; "
+                      f"move there keeping the certified angle bound, following the boundary and folding nothing): {shown}{more}; "
                       f"a smaller h_min (now {h_min:g}) may keep them", CornerWarning, stacklevel=4)
 
 
