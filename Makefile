@@ -145,7 +145,8 @@ prove-3d: $(STAMP)
 
 # make prove-surface: the transition clamp rule's certificates (docs/tet-surface-proof.md,
 # section 11), five beta with corner balance and one with edge balance, byte for byte, then the
-# prover's own re-check (13 min 7 s wall, 5 min 56 s CPU, on the loaded 2-core machine). They rest on
+# prover's own re-check and the figures of their limiting configurations (the
+# minimum's, and the relied-on uniform certificate's minimum and maximum) (13 min 7 s wall, 5 min 56 s CPU, on the loaded 2-core machine). They rest on
 # certificates/tet/drop-0.285112-0.398822.json (pinned by its SHA-256), so prove-3d runs
 # them last.
 # balance:beta:claimed min:claimed max:name; 199411/500000 = alpha_body is the least beta the
@@ -169,3 +170,5 @@ prove-surface: $(STAMP)
 	$(PY) -m prover.tet.surface recheck certificates/tet/surface/tclamp-*.json
 	$(PY) scripts/figure_tet_surface_limit.py certificates/figures/tet-surface-limit-corner.png \
 	  0.398822 0.455506 0.46
+	$(PY) scripts/figure_tet_uniform_limit.py certificates/tet/drop-0.285112-0.398822.json \
+	  certificates/figures/tet-uniform-limit-drop-0.285112-0.398822.png
