@@ -7,6 +7,7 @@ import copy
 import importlib.util
 import json
 import sys
+from fractions import Fraction
 from pathlib import Path
 
 import pytest
@@ -38,9 +39,9 @@ def test_own_enumeration_matches_the_provers_templates():
     prover's on every one, for every sign pattern in {-, +}."""
     from prover.tet.surface.fills import fill_templates
     from prover.tet.surface.rules import stencil
-    trans, n = cs.enumerate_templates("corner")
+    trans, counts = cs.enumerate_templates("corner")
     theirs = {v: k for v, k in fill_templates("corner", "x").items() if k != "bcc"}
-    assert n == 310 and trans == theirs
+    assert counts["corner"] == 310 and trans == theirs
     import itertools
     for verts in trans:
         for sg in itertools.product((-1, 1), repeat=4):
@@ -52,17 +53,17 @@ def test_own_enumeration_matches_the_provers_templates():
 @pytest.mark.slow
 def test_own_enumeration_of_the_centred_fill_matches_the_provers():
     from prover.tet.surface.fills import fill_templates
-    trans, n = cs.enumerate_templates("corner", "centred")
+    trans, counts = cs.enumerate_templates("corner", "centred")
     theirs = {v: k for v, k in fill_templates("corner", "centred").items() if k != "bcc"}
-    assert n == 310 and set(trans) == set(theirs) and len(trans) == 144
+    assert counts["corner"] == 310 and set(trans) == set(theirs) and len(trans) == 144
     assert all(theirs[v].startswith(k) for v, k in trans.items())
 
 
 @pytest.mark.slow
 def test_edge_balance_enumeration_runs_and_contains_the_corner_templates():
     trans_c, _ = cs.enumerate_templates("corner")
-    trans_e, n = cs.enumerate_templates("edge")
-    assert n > 310 and set(trans_c) <= set(trans_e)
+    trans_e, counts = cs.enumerate_templates("edge")
+    assert counts["corner"] == 2488 and set(trans_c) == set(trans_e)
 
 
 @pytest.mark.parametrize("tamper, error", [
@@ -120,7 +121,7 @@ def test_bcc_templates_are_the_uniform_models_and_the_check_can_fail(monkeypatch
     import itertools
     bcc = set()
     for v, lv in cs.octant_configurations("corner"):
-        bcc |= {tuple(sorted(T)) for k, T in cs.local_fill(v, lv) if k == "bcc"}
+        bcc |= {T for k, T in cs.octant_fill(v, lv) if k == "bcc"}
     assert len({cs.scale_of(T) for T in bcc}) == 2 and len(bcc) > 50
     for T in bcc:
         cs.check_bcc_is_uniform(T)
@@ -134,3 +135,151 @@ def test_bcc_templates_are_the_uniform_models_and_the_check_can_fail(monkeypatch
         for T in bcc:
             cs.check_bcc_is_uniform(T)
     assert orig is not lex
+
+
+# ------------------------------------------ the lemmas: centres, the root's border, levels
+
+def test_enumeration_counts_are_the_documented_ones():
+    """The counts the docs state (corner balance, fill x): 310 interior octant configurations
+    and 188 on the root's boundary at every level 0..3, 39,360 face windows of a level-1
+    leaf centre (384 at level 0), one assignment without a transition template per
+    position and border (64), and every BCC template checked against the uniform model."""
+    _, counts = cs.enumerate_templates("corner")
+    assert counts["levels"] == [(310, 188, 384, 64), (310, 188, 39360, 64),
+                                (310, 188, 0, 0), (310, 188, 0, 0)]
+    assert (counts["corner"], counts["border"], counts["centre"]) == (310, 188, 39360)
+    assert counts["bcc"] == 960
+
+
+def _fresh(monkeypatch, levels=(0,)):
+    """The uncached enumeration on ``levels`` only, centres at level 0 (the tampered runs
+    fail there)."""
+    monkeypatch.setattr(cs, "LEVELS", {"corner": levels, "edge": levels})
+    monkeypatch.setattr(cs, "CENTRE_LEVELS", (0,))
+    return cs._enumerate.__wrapped__
+
+
+def _at_centre(faces, v):
+    (l, lo), _, _ = faces[0]
+    return v == tuple(x + 2 ** l for x in lo)
+
+
+def test_a_centre_missing_a_bcc_template_fails(monkeypatch):
+    """A fill that drops one BCC template at a leaf centre fails the centre lemma."""
+    orig = cs.local_fill
+
+    def drop(v, leaf_at, faces, fill="x"):
+        out = orig(v, leaf_at, faces, fill)
+        if _at_centre(faces, v) and [k for k, _ in out].count("bcc") == 4:
+            out = out[1:]
+        return out
+    monkeypatch.setattr(cs, "local_fill", drop)
+    with pytest.raises(cs.ClaimFailed, match="centre lemma fails"):
+        _fresh(monkeypatch)("corner", "x")
+
+
+def test_a_centre_with_a_bigger_neighbour_counted_plain_fails(monkeypatch):
+    """A fill that labels the half pyramids and quadrisected templates at a centre BCC (a
+    bigger or split neighbour not seen as a transition) fails: the centre is then in no
+    transition template but not all its faces are plain."""
+    orig = cs.local_fill
+
+    def relabel(v, leaf_at, faces, fill="x"):
+        out = orig(v, leaf_at, faces, fill)
+        if _at_centre(faces, v):
+            out = [("bcc" if k in cs.TRANSITION_KINDS else k, T) for k, T in out]
+        return out
+    monkeypatch.setattr(cs, "local_fill", relabel)
+    monkeypatch.setattr(cs, "_record", lambda *a: None)
+    with pytest.raises(cs.ClaimFailed, match="centre lemma fails.*not plain"):
+        _fresh(monkeypatch)("corner", "x")
+
+
+def test_a_non_uniform_centre_star_fails(monkeypatch):
+    """A fill that moves a centre's same-level neighbour centre (a BCC template with a
+    wrong vertex) fails the centre lemma's star check."""
+    orig = cs.local_fill
+
+    def move(v, leaf_at, faces, fill="x"):
+        out = orig(v, leaf_at, faces, fill)
+        if _at_centre(faces, v) and out and out[0][0] == "bcc":
+            k, T = out[0]
+            far = max(T, key=lambda w: cs.len2(w, v))
+            out[0] = (k, tuple(sorted(w if w != far else tuple(x + 2 for x in w) for w in T)))
+        return out
+    monkeypatch.setattr(cs, "local_fill", move)
+    monkeypatch.setattr(cs, "_record", lambda *a: None)
+    with pytest.raises(cs.ClaimFailed, match="centre lemma fails"):
+        _fresh(monkeypatch)("corner", "x")
+
+
+def test_a_border_vertex_warping_along_the_root_face_fails(monkeypatch):
+    """Boundary templates labelled BCC (so their face-diagonal edges on the root's face
+    would count as warp directions of a BCC vertex) fail the border lemma."""
+    orig = cs.local_fill
+
+    def relabel(v, leaf_at, faces, fill="x"):
+        return [("bcc" if k == "boundary" else k, T) for k, T in orig(v, leaf_at, faces, fill)]
+    monkeypatch.setattr(cs, "local_fill", relabel)
+    monkeypatch.setattr(cs, "_record", lambda *a: None)
+    with pytest.raises(cs.ClaimFailed, match="border lemma fails"):
+        _fresh(monkeypatch)("corner", "x")
+
+
+def test_a_fill_reading_beyond_its_window_fails(monkeypatch):
+    """Every lookup of the fill stays in its window: a fill that probes the far side of a
+    cell (not the finest cube at the vertex) is refused with WindowError."""
+    monkeypatch.setattr(cs, "_odd", lambda x, lo, hi: hi - 1 if (hi - lo) > 2 else lo + 1)
+    with pytest.raises(cs.WindowError):
+        _fresh(monkeypatch)("corner", "x")
+    v = (16, 16, 16)
+    lv = [(0, tuple(16 - 2 * (1 - o[i]) for i in range(3))) for o in cs.OCTANTS]
+    with pytest.raises(cs.WindowError):
+        cs.octant_lookup(v, lv)((19, 17, 17))
+
+
+def test_levels_that_normalise_differently_fail(monkeypatch):
+    """With a normalisation that translates but does not scale, the templates of level 1
+    differ from level 0's, and the level check says so."""
+    orig = cs.normalise
+
+    def unscaled(T):
+        N, f = orig(T)
+        k = cs.scale_of(T)
+        return tuple(tuple(k * x for x in p) for p in N), lambda p: tuple(k * x for x in f(p))
+    monkeypatch.setattr(cs, "normalise", unscaled)
+    with pytest.raises(cs.ModelError, match="level 1 differ"):
+        _fresh(monkeypatch, (0, 1))("corner", "x")
+
+
+def test_face_key_is_invariant_under_the_normalisation_maps():
+    """The face rule reads a face only through face_key, which every map x -> c (x - t)
+    (c a power of two, t a multiple of twice the face's parity scale) leaves unchanged: on
+    every face of every template occurrence of the enumeration, for c in 1/4..8."""
+    import itertools
+    faces = set()
+    for v, lv in cs.octant_configurations("corner"):
+        for _, T in cs.octant_fill(v, lv):
+            faces |= set(itertools.permutations(T, 3))
+    assert len(faces) > 1000
+    for F in sorted(faces)[::7]:
+        s = cs.parity_scale(*F) or cs.scale_of(F)
+        for j, t in itertools.product((-2, 0, 1, 3), ((0, 0, 0), (2 * s, -4 * s, 6 * s))):
+            c = Fraction(2) ** j
+            G = tuple(tuple(c * (x - y) for x, y in zip(p, t)) for p in F)
+            if all(x.denominator == 1 for p in G for x in p):
+                G = tuple(tuple(int(x) for x in p) for p in G)
+                assert cs.face_key(*G) == cs.face_key(*F)
+                assert cs.greater(*G) == cs.greater(*F)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("mode", ["corner", "edge"])
+def test_levels_2_and_3_give_the_same_results(monkeypatch, mode):
+    """The centre enumeration (and edge balance's corners) at levels 0..3, where the
+    checker runs 0 and 1: the same counts and transition templates at every level."""
+    monkeypatch.setattr(cs, "CENTRE_LEVELS", (0, 1, 2, 3))
+    monkeypatch.setattr(cs, "LEVELS", {"corner": (0, 1, 2, 3), "edge": (0, 1, 2, 3)})
+    trans, counts = cs._enumerate.__wrapped__(mode, "x")
+    assert len({c[2:] for c in counts["levels"][1:]}) == 1 and counts["levels"][1][3] == 64
+    assert len(trans) == 96
