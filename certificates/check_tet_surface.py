@@ -307,34 +307,12 @@ def local_fill(v, leaf_at, faces, fill="x"):
     for (l, lo), d, side in faces:
         s = 2 ** (l + 1)
         h = s // 2
-        c = tuple(x + h for x in lo)
+        c, f, across, ring, pts = _face_frame((l, lo), d, side)
+        if v not in pts:      # v is no point of this face's templates: skip its lookups
+            continue
         ax = [i for i in range(3) if i != d]
         fd = lo[d] + side * s
         sg = 1 if side else -1
-        ring = []
-        for da, db in ((0, 0), (1, 0), (1, 1), (0, 1)):
-            p = list(lo)
-            p[d] = fd
-            p[ax[0]] += s * da
-            p[ax[1]] += s * db
-            ring.append(tuple(p))
-        f = list(ring[0])
-        f[ax[0]] += h
-        f[ax[1]] += h
-        f = tuple(f)
-        across = list(c)
-        across[d] += sg * s
-        across = tuple(across)
-        # the points any template of this face can have: skip the face (and its
-        # lookups) when v is none of them
-        pts = {c, f, across} | set(ring) | {mid(ring[k], ring[(k + 1) % 4]) for k in range(4)}
-        for a in ring:
-            g = mid(a, f)
-            cs = list(g)
-            cs[d] += sg * (h // 2)
-            pts |= {g, tuple(cs)}
-        if v not in pts:
-            continue
         probe = [_odd(v[i], lo[i], lo[i] + s) for i in range(3)]
         probe[d] = fd + sg
         nb = leaf_at(tuple(probe))
@@ -373,6 +351,40 @@ def local_fill(v, leaf_at, faces, fill="x"):
         elif nb[0] != l + 1:
             raise ModelError(f"the leaves at {v} are not face balanced")
     return sorted((k, T) for k, T in out if v in T)
+
+
+@functools.lru_cache(maxsize=None)
+def _face_frame(leaf, d, side):
+    """Of the face ``(d, side)`` of ``leaf``: its leaf's centre, the face centre, the centre
+    across, the four corners, and every point any template of the face can have."""
+    (l, lo) = leaf
+    s = 2 ** (l + 1)
+    h = s // 2
+    c = tuple(x + h for x in lo)
+    ax = [i for i in range(3) if i != d]
+    fd = lo[d] + side * s
+    sg = 1 if side else -1
+    ring = []
+    for da, db in ((0, 0), (1, 0), (1, 1), (0, 1)):
+        p = list(lo)
+        p[d] = fd
+        p[ax[0]] += s * da
+        p[ax[1]] += s * db
+        ring.append(tuple(p))
+    f = list(ring[0])
+    f[ax[0]] += h
+    f[ax[1]] += h
+    f = tuple(f)
+    across = list(c)
+    across[d] += sg * s
+    across = tuple(across)
+    pts = {c, f, across} | set(ring) | {mid(ring[k], ring[(k + 1) % 4]) for k in range(4)}
+    for a in ring:
+        g = mid(a, f)
+        cs = list(g)
+        cs[d] += sg * (h // 2)
+        pts |= {g, tuple(cs)}
+    return c, f, across, ring, frozenset(pts)
 
 
 def octant_fill(v, lv, fill="x"):
@@ -453,7 +465,12 @@ def face_key(p, a, b):
 def greater(p, a, b) -> bool:
     """Model section 5: is the cut edge ``pa`` greater than ``pb``?  Decided on
     :func:`face_key` alone (so the same at every level and position of the face)."""
-    p, a, b = face_key(p, a, b)
+    return _greater_on_key(face_key(p, a, b))
+
+
+@functools.lru_cache(maxsize=None)
+def _greater_on_key(key) -> bool:
+    p, a, b = key
     la, lb = len2(p, a), len2(p, b)
     if la != lb:
         return la > lb
@@ -686,12 +703,13 @@ def _record(kind, T, trans, bcc, done):
 
 
 def enumerate_templates(mode: str, fill: str = "x"):
-    """:func:`_enumerate` (once per process per mode and fill)."""
-    return _enumerate(mode, fill)
+    """:func:`_enumerate` at the levels of :data:`LEVELS` and :data:`CENTRE_LEVELS` (once
+    per process per mode, fill and levels)."""
+    return _enumerate(mode, fill, tuple(LEVELS[mode]), tuple(CENTRE_LEVELS))
 
 
 @functools.lru_cache(maxsize=None)
-def _enumerate(mode: str, fill: str):
+def _enumerate(mode: str, fill: str, levels_of: tuple, centre_levels: tuple):
     """``(transition templates {vertices: kind}, counts)``: the checker's enumeration and
     lemmas (module notes, steps 3 and 4), at every level of :data:`LEVELS`; raises on a
     failed lemma, a read outside a window, a level whose templates differ, or a stencil
@@ -703,7 +721,6 @@ def _enumerate(mode: str, fill: str):
     counts = {}
     seen = set()
     bcc = set()
-    levels_of = LEVELS[mode]
     for level in levels_of:
         trans = {}
         done = set()
@@ -745,7 +762,7 @@ def _enumerate(mode: str, fill: str):
         n_win = 0
         nontrans = {}
         for v, face, b, out, st, tets_of in (centre_windows(mode, level)
-                                             if level in CENTRE_LEVELS else ()):
+                                             if level in centre_levels else ()):
             n_win += 1
             tets = tets_of(fill)
             kinds = {k for k, _ in tets}
@@ -765,7 +782,7 @@ def _enumerate(mode: str, fill: str):
                 if kind in TRANSITION_KINDS and T not in seen:
                     seen.add(T)
                     _check_commutes(T)
-        n_glob = _centre_lemma(level, nontrans) if level in CENTRE_LEVELS else 0
+        n_glob = _centre_lemma(level, nontrans) if level in centre_levels else 0
         if set(trans) != interior:
             raise ClaimFailed(f"level {level}: the root's border or the centres meet "
                               f"{len(set(trans) - interior)} transition templates that no "
@@ -774,14 +791,14 @@ def _enumerate(mode: str, fill: str):
         counts.setdefault("levels", []).append((n_conf, n_border, n_win, n_glob))
         if level == 0:
             counts.update(corner=n_conf, border=n_border)
-        if level == 1:
+        if level == 1 and level in centre_levels:
             counts["centre"] = n_win
     for level, trans in zip(levels_of, per_level):
         if trans != per_level[0]:
             raise ModelError(f"the normalised transition templates at level {level} differ from "
                              f"level {levels_of[0]}'s")
     if len({c[:2] for c in counts["levels"]}) != 1 or \
-            len({c[2:] for c, l in zip(counts["levels"], levels_of) if l in CENTRE_LEVELS[1:]}) > 1:
+            len({c[2:] for c, l in zip(counts["levels"], levels_of) if l in centre_levels[1:]}) > 1:
         raise CountMismatch(f"the enumeration's counts differ between levels: {counts['levels']}")
     for T in sorted(bcc):
         check_bcc_is_uniform(T)

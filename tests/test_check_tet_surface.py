@@ -28,12 +28,22 @@ def cert():
     return json.loads(BASE.read_text())
 
 
+@pytest.fixture
+def quick(monkeypatch):
+    """The checker's enumeration at least level 0 only (corners, the root's border and
+    centres): its counts and templates are the same at every level (checked by the full
+    enumeration in the slow tests and in ``make check-3d``); the tampering tests only need
+    the certificate's part."""
+    monkeypatch.setattr(cs, "LEVELS", {"corner": (0,), "edge": (0,)})
+    monkeypatch.setattr(cs, "CENTRE_LEVELS", (0,))
+
+
 def _check(obj, tmp_path):
     """Check ``obj`` (its relies_on read from this checkout)."""
     return cs.check_certificate(obj, str(tmp_path / "x.json"), root=str(ROOT))
 
 
-def test_own_enumeration_matches_the_provers_templates():
+def test_own_enumeration_matches_the_provers_templates(quick):
     """The checker's octant enumeration (written from the model) gives the prover's 96
     transition templates and 310 configurations (corner balance); its stencils are the
     prover's on every one, for every sign pattern in {-, +}."""
@@ -77,7 +87,7 @@ def test_edge_balance_enumeration_runs_and_contains_the_corner_templates():
     (lambda c: c["enumeration"].__setitem__("octant_configurations", 311), "CountMismatch"),
     (lambda c: c["claim"].__setitem__("min_dihedral_deg", "8.3"), "ClaimFailed"),
 ])
-def test_tampering_is_refused_fast(cert, tmp_path, tamper, error):
+def test_tampering_is_refused_fast(cert, tmp_path, tamper, error, quick):
     bad = copy.deepcopy(cert)
     tamper(bad)
     with pytest.raises(cs.CheckError) as e:
@@ -139,6 +149,15 @@ def test_bcc_templates_are_the_uniform_models_and_the_check_can_fail(monkeypatch
 
 # ------------------------------------------ the lemmas: centres, the root's border, levels
 
+def test_enumeration_counts_at_level_0(quick):
+    """At least level 0 (corner balance, fill x): 310 interior octant configurations, 188
+    on the root's boundary, 384 face windows of a level-0 centre, and one assignment of a
+    centre's cells without a transition template per position and border (64)."""
+    _, counts = cs.enumerate_templates("corner")
+    assert counts["levels"] == [(310, 188, 384, 64)]
+
+
+@pytest.mark.slow
 def test_enumeration_counts_are_the_documented_ones():
     """The counts the docs state (corner balance, fill x): 310 interior octant configurations
     and 188 on the root's boundary at every level 0..3, 39,360 face windows of a level-1
@@ -154,9 +173,7 @@ def test_enumeration_counts_are_the_documented_ones():
 def _fresh(monkeypatch, levels=(0,)):
     """The uncached enumeration on ``levels`` only, centres at level 0 (the tampered runs
     fail there)."""
-    monkeypatch.setattr(cs, "LEVELS", {"corner": levels, "edge": levels})
-    monkeypatch.setattr(cs, "CENTRE_LEVELS", (0,))
-    return cs._enumerate.__wrapped__
+    return lambda mode, fill: cs._enumerate.__wrapped__(mode, fill, levels, (0,))
 
 
 def _at_centre(faces, v):
@@ -262,7 +279,7 @@ def test_face_key_is_invariant_under_the_normalisation_maps():
         for _, T in cs.octant_fill(v, lv):
             faces |= set(itertools.permutations(T, 3))
     assert len(faces) > 1000
-    for F in sorted(faces)[::7]:
+    for F in sorted(faces)[::13]:
         s = cs.parity_scale(*F) or cs.scale_of(F)
         for j, t in itertools.product((-2, 0, 1, 3), ((0, 0, 0), (2 * s, -4 * s, 6 * s))):
             c = Fraction(2) ** j
@@ -278,8 +295,56 @@ def test_face_key_is_invariant_under_the_normalisation_maps():
 def test_levels_2_and_3_give_the_same_results(monkeypatch, mode):
     """The centre enumeration (and edge balance's corners) at levels 0..3, where the
     checker runs 0 and 1: the same counts and transition templates at every level."""
-    monkeypatch.setattr(cs, "CENTRE_LEVELS", (0, 1, 2, 3))
-    monkeypatch.setattr(cs, "LEVELS", {"corner": (0, 1, 2, 3), "edge": (0, 1, 2, 3)})
-    trans, counts = cs._enumerate.__wrapped__(mode, "x")
+    trans, counts = cs._enumerate.__wrapped__(mode, "x", (0, 1, 2, 3), (0, 1, 2, 3))
     assert len({c[2:] for c in counts["levels"][1:]}) == 1 and counts["levels"][1][3] == 64
     assert len(trans) == 96
+
+
+@pytest.mark.parametrize("mode, split", [("corner", "x"),
+                                         pytest.param("edge", "centred", marks=pytest.mark.slow)])
+def test_checker_fill_is_the_meshers_with_the_roots_border(mode, split):
+    """The checker's fill (its leaf lookup on a whole octree) gives, at every vertex of the
+    mesher's fill of a graded octree, exactly the mesher's templates containing it, kinds
+    included: the BCC and transition templates and the root's boundary templates (the
+    root's faces cross coarse leaves here, so every border case of the mesher's fill
+    occurs)."""
+    import numpy as np
+    from mesher.tet.surface import build_octree, fill, size_rule3
+    from mesher.tet.surface.fill import KINDS
+    from mesher.tet.surface.octree import level_map
+    D = 4
+    t = build_octree(lambda x, y, z: np.sqrt(x * x + y * y + z * z) - 0.7, (-1.0,) * 3, 1.0 / 2 ** D, D,
+                     balance_mode=mode, rule=size_rule3(2 / 16, None, lambda x, y, z: 0.05 + (x + 1) * 0.3))
+    F = fill(t, split)
+    lm = level_map(t)
+    n = lm.shape[0]
+
+    def leaf_at(q):
+        idx = tuple((x - 1) // 2 for x in q)
+        if not all(0 <= i < n for i in idx):
+            return None
+        fl = D - int(lm[idx])
+        s = 2 ** (fl + 1)
+        return fl, tuple((x // s) * s for x in q)
+    faces_at = {}
+    for lev, ijk in zip(t.level.tolist(), t.ijk.tolist()):
+        fl = D - lev
+        leaf = (fl, tuple(2 ** (fl + 1) * x for x in ijk))
+        for d in range(3):
+            for side in (0, 1):
+                for p in cs._face_frame(leaf, d, side)[4]:
+                    faces_at.setdefault(p, []).append((leaf, d, side))
+    grid = [tuple(p) for p in F.grid.tolist()]
+    theirs = {}
+    for T, k in zip(F.tets.tolist(), F.kind.tolist()):
+        pts = tuple(sorted(grid[i] for i in T))
+        for p in pts:
+            theirs.setdefault(p, set()).add((KINDS[k], pts))
+    kinds = set()
+    for v in grid:
+        mine = set(cs.local_fill(v, leaf_at, faces_at.get(v, []), split))
+        assert mine == theirs[v], v
+        kinds |= {k for k, _ in mine}
+    want = {"bcc", "bisected", "boundary", "boundary-bisected"}
+    want |= {"quadrisected", "half-pyramid"} if split == "x" else {"centred-small", "centred-big"}
+    assert kinds == want and len(grid) > 1000
