@@ -1089,8 +1089,11 @@ def check_certificate(obj, path: str, root: str | None = None) -> str:
                                       f"{U._box_text(box)}")
                 leaves += 1
     us = _uniform_check(ufile, rel.get("sha256"))      # last: the slowest step
+    lv = LEVELS[mode]
     return (f"{len(got)} families ({leaves} leaf checks), {len(listed)} transition templates, "
-            f"{n_conf} octant configurations ({mode}); uniform certificate {us.families} families verified "
+            f"{n_conf} octant configurations ({mode}); star lemmas at levels {lv[0]}..{lv[-1]}: "
+            f"{counts['border']} border corners, {counts['centre']} centre face windows, "
+            f"{counts['bcc']} BCC templates as the uniform model's; uniform certificate {us.families} families verified "
             f"(sha256 {us.sha256[:12]}); transition [{U.fmt(tmin)}, {U.fmt(tmax)}], overall "
             f"[{U.fmt(omin)}, {U.fmt(omax)}] deg")
 
