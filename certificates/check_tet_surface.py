@@ -53,7 +53,9 @@ file):
    *Uniform-star lemma (corners)*: at every interior configuration whose ``v`` lies in no
    transition template, the templates are BCC of one level and the star is exactly the
    uniform lattice star (6 axis vectors of the leaf side ``S``, 8 body vectors
-   ``(S/2)(+-1, +-1, +-1)``).
+   ``(S/2)(+-1, +-1, +-1)``); conversely (model section 10's characterisation), a corner
+   whose octant leaves have one level is in no transition (or boundary-bisected) template,
+   interior or on the border.
    *The root's border* (model section 2b): the same enumeration with ``v`` on a face, an
    edge or a corner of the root (the 26 ways; octants outside the root absent, ``v`` a
    multiple of every leaf side in the coordinates of the root's faces through it; 188
@@ -732,6 +734,9 @@ def _enumerate(mode: str, fill: str, levels_of: tuple, centre_levels: tuple):
                 present = [x for x in lv if x is not None]
                 levels = {l for l, _ in present}
                 S = 2 ** (min(levels) + 1)
+                if len(levels) == 1 and kinds & (set(TRANSITION_KINDS) | {"boundary-bisected"}):
+                    raise ClaimFailed(f"at {v} all octant leaves have one level, yet it is in "
+                                      f"a transition template: {sorted(kinds)}")
                 if sigma == (0, 0, 0):
                     n_conf += 1
                     if not kinds & set(TRANSITION_KINDS):       # the uniform-star lemma
@@ -817,7 +822,8 @@ def _centre_lemma(level, nontrans) -> int:
     restriction to each face window generates no transition template is joined from the
     per-window results; in each, every face must be plain (the cell across is a leaf of
     ``A``'s level or outside the root, no side carries a midpoint) and the union of the six
-    faces' stars the uniform star (or, on the root's border, within it).  Returns how many
+    faces' stars the uniform star (or, on the root's border, within it); at least one (the
+    plain one) per position and border, so the check is not vacuous.  Returns how many
     such assignments there are."""
     S = 2 ** (level + 1)
     faces = list(itertools.product(range(3), (0, 1)))
@@ -855,7 +861,11 @@ def _centre_lemma(level, nontrans) -> int:
                     if any(glob.get(x, s) != s for x, s in cells.items()):
                         continue
                     join(k + 1, {**glob, **cells}, stars + [item])
+            before = n
             join(0, {}, [])
+            if n == before:             # the all-plain assignment must be found: not vacuous
+                raise ClaimFailed(f"centre lemma at level {level}, position {b}, border {sigma}: "
+                                  f"no assignment without a transition template was found")
     return n
 
 

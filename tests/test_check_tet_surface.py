@@ -348,3 +348,26 @@ def test_checker_fill_is_the_meshers_with_the_roots_border(mode, split):
     want = {"bcc", "bisected", "boundary", "boundary-bisected"}
     want |= {"quadrisected", "half-pyramid"} if split == "x" else {"centred-small", "centred-big"}
     assert kinds == want and len(grid) > 1000
+
+
+def test_a_uniform_corner_in_a_transition_template_fails(monkeypatch):
+    """The converse at corners: a fill that calls a BCC template at a corner with all
+    octant leaves of one level bisected fails with its own message."""
+    orig = cs.octant_fill
+
+    def relabel(v, lv, fill="x"):
+        out = orig(v, lv, fill)
+        if len({L[0] for L in lv if L is not None}) == 1 and out and out[0][0] == "bcc":
+            out[0] = ("bisected", out[0][1])
+        return out
+    monkeypatch.setattr(cs, "octant_fill", relabel)
+    monkeypatch.setattr(cs, "_record", lambda *a: None)
+    with pytest.raises(cs.ClaimFailed, match="all octant leaves have one level"):
+        _fresh(monkeypatch)("corner", "x")
+
+
+def test_an_empty_centre_join_fails():
+    """The centre lemma is not vacuous: with no window free of transition templates (so
+    no assignment of the centre's cells can be joined) it fails."""
+    with pytest.raises(cs.ClaimFailed, match="no assignment without a transition"):
+        cs._centre_lemma(1, {})
