@@ -176,10 +176,11 @@ _BOUNDS = {0.398822: (5.83, 164.7381), 0.4: (5.89, 164.7381), 0.45: (8.22, 164.7
 @given(beta=st.sampled_from(sorted(_BOUNDS)), kind=st.sampled_from(["ball", "torus", "plane"]),
        c=st.tuples(*[st.floats(-0.2, 0.2)] * 3), r=st.floats(0.6, 1.0),
        p=st.lists(st.tuples(*[st.floats(-0.9, 0.9)] * 3), max_size=3),
-       grade=st.floats(0.1, 0.8))
-def test_random_graded_meshes_inside_the_certified_bounds(beta, kind, c, r, p, grade):
+       grade=st.floats(0.1, 0.8), snap=st.sampled_from([None, False, "cuts"]))
+def test_random_graded_meshes_inside_the_certified_bounds(beta, kind, c, r, p, grade, snap):
     """Random balls, tori and planes, refined at random points, graded by a random size
-    field, under T(beta): every dihedral angle inside the certificate's bounds."""
+    field, under T(beta), with or without the snap-back (default: verified warps and cut
+    points): every dihedral angle inside the certificate's bounds."""
     if kind == "ball":
         s = shapes.ball(c, r)
         f, box = s, s.bbox
@@ -193,7 +194,7 @@ def test_random_graded_meshes_inside_the_certified_bounds(beta, kind, c, r, p, g
     pts = [q for q in p if all(box[i] <= q[i] <= box[i + 3] for i in range(3))] or None
     m = mesh_surface_graded(f, box, 0.1, alpha=UA, balance="corner", points=pts,
                             size=lambda x, y, z: 0.1 + grade * np.abs(x - c[0]),
-                            transition_clamp=(beta,) * 3)
+                            transition_clamp=(beta,) * 3, snap=snap)
     lo, hi = _BOUNDS[beta]
     q = m.quality()
     assert q["min_dihedral"] >= lo and q["max_dihedral"] <= hi
@@ -241,7 +242,7 @@ def test_certified_minimum_is_tight(beta):
     lo, screened, balls, caps = _TIGHT[beta]
     m = mesh_surface_graded(_balls_and_capsules(balls, caps), (-1, -1, -1, 1, 1, 1), 0.125, alpha=UA,
                             balance="corner", size=1.0, points=[[0.03, -0.16, 0.06]],
-                            transition_clamp=(beta,) * 3)
+                            transition_clamp=(beta,) * 3, snap=False)
     q = m.quality()
     assert q["min_dihedral"] == pytest.approx(screened, abs=1e-5)
     assert lo <= q["min_dihedral"] < lo + 0.01

@@ -9,6 +9,7 @@ import pytest
 
 import certificates.lookup as lookup
 from mesher.cli import main
+from mesher.core.errors import MeshError
 from mesher.tet import shapes
 from mesher.tet.bounds import certified_surface_bounds
 from mesher.tet.surface import mesh_surface_graded
@@ -78,27 +79,36 @@ def test_a_changed_uniform_certificate_certifies_nothing(tmp_path, monkeypatch):
 def test_certified_mesh_and_snap_back_checked_exactly():
     b = shapes.ball()
     kw = dict(alpha=UA, balance="corner", transition_clamp=(0.46,) * 3)
-    m0 = mesh_surface_graded(b, b.bbox, 0.1, **kw)
-    m1 = mesh_surface_graded(b, b.bbox, 0.1, snap_bounds=(0.0, 180.0), **kw)
-    for m in (m0, m1):
+    m0 = mesh_surface_graded(b, b.bbox, 0.1, snap=False, **kw)
+    m1 = mesh_surface_graded(b, b.bbox, 0.1, **kw)            # the snap-back is the default
+    m2 = mesh_surface_graded(b, b.bbox, 0.1, snap="cuts", **kw)
+    for m in (m0, m1, m2):
         assert m.stats["certified"] and m.stats["certificate"] == "surface/tclamp-corner-0.460000.json"
         assert m.stats["dihedral_bounds"] == (8.72, 164.7381)
         assert failing_tetrahedra(m.points, m.tetrahedra, "8.72", "164.7381").size == 0
-    # snap bounds looser than the certificate are narrowed to it, and moves do happen
-    assert m1.stats["snapped"] > 0
+    assert (m0.stats["snap"], m1.stats["snap"], m2.stats["snap"]) == (None, "all", "cuts")
+    assert m1.stats["transition_warps"] > 0 and m2.stats["snapped"] > 0 and m2.stats["transition_warps"] == 0
     off = [int(((m.point_kind > 0) & (np.abs(np.linalg.norm(m.points, axis=1) - 1) > 5e-8)).sum())
-           for m in (m0, m1)]
-    assert off[1] < off[0]
-    # not certified: no clamp, or a clamp without a certificate
+           for m in (m0, m1, m2)]
+    assert off[1] < off[0] and off[2] < off[0]
+    # bounds looser than the certificate's are refused, tighter ones are used
+    with pytest.raises(MeshError, match="looser than the certified"):
+        mesh_surface_graded(b, b.bbox, 0.1, snap_bounds=(0.0, 180.0), **kw)
+    # not certified: no clamp, or a clamp without a certificate (no snap-back by default)
     assert not mesh_surface_graded(b, b.bbox, 0.2, alpha=UA, balance="corner").stats["certified"]
-    m2 = mesh_surface_graded(b, b.bbox, 0.2, alpha=UA, balance="corner", transition_clamp=(0.42,) * 3)
-    assert not m2.stats["certified"] and m2.stats["dihedral_bounds"] == (0.0, None)
+    m3 = mesh_surface_graded(b, b.bbox, 0.2, alpha=UA, balance="corner", transition_clamp=(0.42,) * 3)
+    assert not m3.stats["certified"] and m3.stats["dihedral_bounds"] == (0.0, None) and m3.stats["snap"] is None
 
 
 def test_cli_transition_clamp_and_snap(capsys):
     assert main(["mesh3d", "--shape", "ball", "--surface-graded", "--h", "0.1", "--balance", "corner",
-                 "--transition-clamp", "0.46", "--snap"]) == 0
-    assert "certified dihedral bounds: [8.720000°, 164.738100°]" in capsys.readouterr().out
+                 "--transition-clamp", "0.46"]) == 0
+    out = capsys.readouterr().out
+    assert "certified dihedral bounds: [8.720000°, 164.738100°]" in out
+    assert "snap-back: warps and cut points" in out and "% off the surface" in out
+    assert main(["mesh3d", "--shape", "ball", "--surface-graded", "--h", "0.1", "--balance", "corner",
+                 "--transition-clamp", "0.46", "--no-snap"]) == 0
+    assert "snap-back: off (0 transition vertices warped, 0 cut points snapped)" in capsys.readouterr().out
     assert main(["mesh3d", "--shape", "ball", "--surface-graded", "--h", "0.1",
                  "--transition-clamp", "0.3", "--snap"]) == 2
     assert "no certificate covers --transition-clamp 0.3" in capsys.readouterr().err
@@ -106,3 +116,5 @@ def test_cli_transition_clamp_and_snap(capsys):
     assert "--transition-clamp applies to --surface-graded only" in capsys.readouterr().err
     assert main(["mesh3d", "--shape", "ball", "--h", "0.1", "--snap"]) == 2
     assert "--snap applies to" in capsys.readouterr().err
+    assert main(["mesh3d", "--shape", "ball", "--surface-graded", "--h", "0.1", "--no-snap"]) == 2
+    assert "--no-snap needs --transition-clamp" in capsys.readouterr().err

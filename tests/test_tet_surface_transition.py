@@ -101,7 +101,7 @@ def test_transition_clamp_meshes(shape):
     inside the proven transition bound and the uniform certificate's (8.2, 164.7381)."""
     beta = 0.45
     m = mesh_surface_graded(shape, shape.bbox, 0.05, alpha=UA, balance="corner", size=graded_size,
-                            transition_clamp=(beta,) * 3)
+                            transition_clamp=(beta,) * 3, snap=False)
     check_mesh(m)
     trans = _transition_vertices(m)
     moved = m.point_source[m.point_kind == 1]
@@ -207,18 +207,22 @@ def test_bcc_stencils_are_the_uniform_models(tagged):
 
 
 def test_snap_back_keeps_the_bounds_and_brings_the_boundary_back():
-    """``snap_bounds``: clamped cut points move back towards the surface only where every
-    tetrahedron containing them stays inside the bounds (checked on the floats): fewer
-    boundary vertices off the sphere, the angles still inside [8.72, 164.7381]."""
+    """The snap-back with caller's bounds tighter than the certificate's: cut points only
+    (``snap="cuts"``) and with verified warps of transition vertices (the default): fewer
+    boundary vertices off the sphere each time, the angles inside the given bounds."""
     b = shapes.ball()
     kw = dict(alpha=UA, balance="corner", size=graded_size, transition_clamp=(0.46,) * 3)
-    m0 = mesh_surface_graded(b, b.bbox, 0.05, **kw)
-    m1 = mesh_surface_graded(b, b.bbox, 0.05, snap_bounds=(8.72, 164.7381), **kw)
-    check_mesh(m1)
+    ms = [mesh_surface_graded(b, b.bbox, 0.05, snap=False, **kw)]
+    ms += [mesh_surface_graded(b, b.bbox, 0.05, snap=sn, snap_bounds=(8.8, 164.0), **kw)
+           for sn in ("cuts", True)]
+    for m in ms:
+        check_mesh(m)
     off = [int(((m.point_kind > 0) & (np.abs(np.linalg.norm(m.points, axis=1) - 1) > 5e-8)).sum())
-           for m in (m0, m1)]
-    assert m1.stats["snapped"] > 0 and off[1] < off[0] / 2
-    q = m1.quality()
-    assert 8.72 <= q["min_dihedral"] and q["max_dihedral"] <= 164.7381
-    with pytest.raises(MeshError, match="snap_bounds needs transition_clamp"):
+           for m in ms]
+    assert ms[1].stats["snapped"] > 0 and off[1] < off[0] / 2
+    assert ms[2].stats["transition_warps"] > 0 and off[2] < off[1] / 2
+    for m in ms[1:]:
+        q = m.quality()
+        assert 8.8 <= q["min_dihedral"] and q["max_dihedral"] <= 164.0
+    with pytest.raises(MeshError, match="needs transition_clamp"):
         mesh_surface_graded(b, b.bbox, 0.1, snap_bounds=(8.72, 164.7381))

@@ -7,6 +7,8 @@ so a failure leaves nothing behind.  Bad input: one line on stderr, exit status 
 
 from __future__ import annotations
 
+import argparse
+
 from ..core.errors import MeshError
 
 __all__ = ["add_parser", "run", "summary"]
@@ -67,9 +69,11 @@ def add_parser(sub) -> None:
     p.add_argument("--split", choices=("x", "centred"), default=None,
                    help="with --surface-graded: transition fill of a split face (default x, Labelle & "
                         "Shewchuk's; centred certified at BETA 0.45, corner and edge balance)")
-    p.add_argument("--snap", action="store_true",
-                   help="with --transition-clamp: move clamped cut points back towards the surface "
-                        "wherever the certified bounds still hold (each move checked exactly)")
+    p.add_argument("--snap", action=argparse.BooleanOptionalAction, default=None,
+                   help="with --transition-clamp: warp transition vertices onto the surface and move "
+                        "clamped cut points back towards it wherever the certified bounds still hold "
+                        "(each move checked exactly on the floats; on by default when a certificate "
+                        "covers the settings, --no-snap keeps the clamped boundary)")
     p.add_argument("--max-vertices", type=int, default=None, help="lattice vertex budget")
     p.add_argument("-o", "--output", metavar="FILE", help="write the mesh (.msh .vtu .vtk)")
     add_progress_argument(p)
@@ -130,8 +134,9 @@ def run(args) -> int:
         for name in ("surface_alpha", "surface_warp", "size", "h_max", "transition_clamp", "split"):
             if getattr(args, name) is not None:
                 raise MeshError(f"--{name.replace('_', '-')} applies to --surface-graded only")
-        if args.snap:
-            raise MeshError("--snap applies to --surface-graded --transition-clamp only")
+        if args.snap is not None:
+            raise MeshError(f"--{'' if args.snap else 'no-'}snap applies to --surface-graded "
+                            f"--transition-clamp only")
     elif args.graded:
         raise MeshError("--graded and --surface-graded exclude each other")
     if args.surface_graded:
@@ -167,14 +172,15 @@ def _run_surface(args, out, f, box, vol) -> int:
               warp_rule=args.surface_warp or "own", split=args.split or "x")
     if clamp is not None:
         kw["transition_clamp"] = (clamp,) * 3
-    if args.snap:
+    if args.snap is not None:
         if clamp is None:
-            raise MeshError("--snap needs --transition-clamp")
-        if certified_surface_bounds(alpha[0], alpha[2], (clamp,) * 3, args.balance, kw["split"]) is None:
+            raise MeshError(f"--{'' if args.snap else 'no-'}snap needs --transition-clamp")
+        if args.snap and certified_surface_bounds(alpha[0], alpha[2], (clamp,) * 3, args.balance,
+                                                  kw["split"]) is None:
             raise MeshError(f"--snap keeps a certified bound, and no certificate covers --transition-clamp "
                             f"{clamp} with alpha {alpha}, --balance {args.balance}, --split {kw['split']} "
                             f"(see certificates/tet/surface/)")
-        kw["snap_bounds"] = (0.0, 180.0)          # narrowed to the certificate's by the mesher
+        kw["snap"] = args.snap                    # default (None): on when a certificate covers the settings
     if vol is not None:
         from ..tet.volume import VoxelFunction, dark_voxels, volume_box
 
@@ -187,7 +193,19 @@ def _run_surface(args, out, f, box, vol) -> int:
         m = mesh_surface_graded(f, box, h, **kw)
         _write(m, out, tick)
     print(summary(m))
+    print(boundary_text(m))
     return 0
+
+
+def boundary_text(m) -> str:
+    """The surface-graded boundary's accuracy (``stats["boundary_*"]``)."""
+    st = m.stats
+    d = st["boundary_deviation"]
+    snap = {None: "off", "all": "warps and cut points", "cuts": "cut points"}[st["snap"]]
+    return (f"boundary: {st['boundary_vertices']} vertices, {100 * st['boundary_off_surface']:.1f}% off the "
+            f"surface (along their edges: max {d['max_edge']:.3f} |e| = {d['max_h_min']:.3f} h_min, median "
+            f"of the off ones {d['median_edge']:.3f} |e|); snap-back: {snap} ({st['transition_warps']} "
+            f"transition vertices warped, {st['snapped']} cut points snapped)")
 
 
 def _write(m, out, tick) -> None:

@@ -29,7 +29,7 @@ import numpy as np
 
 from ...core.checks import real as _real
 from ...core.errors import InvertedError, MeshError
-from ...core.warping import apply_nearest
+from ...core.warping import Warp, apply_nearest
 from ..api import check_box
 from ..cuts import Clipped3, CutFunction3, find_roots
 from ..bounds import certified_surface_bounds
@@ -37,7 +37,9 @@ from ..mesh import POINT_CUT, POINT_LATTICE, POINT_WARPED, TetMesh
 from ..verify import failing_tetrahedra
 from .fill import BOUNDARY, BOUNDARY_BISECTED, KINDS, SPLITS, fill
 from .refine import TRANSITION, bad_transitions, split_bigger
+from .accuracy import boundary_accuracy
 from .snap import snap_back
+from .twarp import warp_transitions
 from .octree import GridField, build_octree, size_rule3
 from .edgerule import EdgeRule, relations, warp_and_clamp_distances
 from .stencils import FACE_RULES, apply_surface_stencils
@@ -222,6 +224,52 @@ def shortest_incident2(tets: np.ndarray, grid: np.ndarray) -> np.ndarray:
     return r2
 
 
+#: ``snap`` values: verified warps of transition vertices then cut points (True), cut points
+#: only (``"cuts"``), none (False).
+SNAP_MODES = (True, "cuts", False)
+
+
+def _snap_settings(snap, snap_bounds, tclamp, cert):
+    """``(mode, lo, hi)``: the snap-back after the transition clamp, checked. ``mode`` is
+    None (off), ``"all"`` or ``"cuts"``; the bounds are the certificate's, or tighter ones
+    the caller gives, or the caller's when no certificate covers the settings."""
+    if isinstance(snap, (bool, np.bool_)):
+        snap = bool(snap)
+    elif not (snap is None or (isinstance(snap, str) and snap == "cuts")):
+        raise MeshError(f"snap must be None, True, 'cuts' or False, not {snap!r}")
+    bounds = None
+    if snap_bounds is not None:
+        try:
+            lo, hi = (float(x) for x in snap_bounds)
+        except (TypeError, ValueError):
+            raise MeshError(f"snap_bounds must be (min_deg, max_deg), got {snap_bounds!r}") from None
+        if not 0 <= lo <= 90 <= hi <= 180:
+            raise MeshError(f"snap_bounds must satisfy 0 <= min_deg <= 90 <= max_deg <= 180, got {snap_bounds!r}")
+        bounds = (Fraction(str(lo)), Fraction(str(hi)))
+    if snap is False:
+        if bounds is not None:
+            raise MeshError("snap_bounds applies to the snap-back, which snap=False turns off")
+        return None, None, None
+    if tclamp is None:
+        if snap is not None or bounds is not None:
+            raise MeshError("the snap-back (snap, snap_bounds) needs transition_clamp")
+        return None, None, None
+    if cert is not None:
+        if bounds is not None and (bounds[0] < cert.lo or bounds[1] > cert.hi):
+            raise MeshError(f"snap_bounds {snap_bounds!r} are looser than the certified "
+                            f"[{float(cert.lo)}, {float(cert.hi)}] deg of {cert.source}: a snapped mesh "
+                            f"stays inside the certificate's bounds (omit snap_bounds to use them)")
+        lo, hi = bounds if bounds is not None else (cert.lo, cert.hi)
+    elif bounds is None:
+        if snap is None:
+            return None, None, None
+        raise MeshError("no certificate covers these transition_clamp settings: the snap-back needs "
+                        "snap_bounds=(min_deg, max_deg) to check its moves against")
+    else:
+        lo, hi = bounds
+    return ("cuts" if snap == "cuts" else "all"), lo, hi
+
+
 def _stencilled(F, sign_after, sign_before) -> dict:
     """Template tetrahedra the surface reaches (a cut edge or a 0 vertex), per kind and
     fill level: ``{"kind/level": count}``."""
@@ -239,7 +287,7 @@ def mesh_surface_graded(f, bbox, h_min, *, alpha=DEFAULT_ALPHA, balance="edge", 
                         h_max=None, size=None, sample_depth=4,
                         max_leaves=DEFAULT_MAX_LEAVES, face_rule="longest-parity",
                         warp_rule="own", edge_rule=None, transition_beta=None,
-                        transition_clamp=None, split="x", snap_bounds=None) -> TetMesh:
+                        transition_clamp=None, split="x", snap=None, snap_bounds=None) -> TetMesh:
     """Tetrahedral mesh of ``{f < 0}`` in ``bbox`` on an octree graded on the surface.
 
     Parameters
@@ -327,20 +375,10 @@ def mesh_surface_graded(f, bbox, h_min, *, alpha=DEFAULT_ALPHA, balance="edge", 
                                face_rule=face_rule, warp_rule=warp_rule, edge_rule=edge_rule,
                                transition_beta=transition_beta, transition_clamp=transition_clamp,
                                split=split)
-    if snap_bounds is not None:
-        try:
-            snap_lo, snap_hi = (float(x) for x in snap_bounds)
-        except (TypeError, ValueError):
-            raise MeshError(f"snap_bounds must be (min_deg, max_deg), got {snap_bounds!r}") from None
-        if s.tclamp is None or not 0 <= snap_lo <= 90 <= snap_hi <= 180:
-            raise MeshError("snap_bounds needs transition_clamp and 0 <= min_deg <= 90 <= max_deg <= 180")
     cert = None
     if s.tclamp is not None and s.beta is None and s.face_rule == "longest-parity":
         cert = certified_surface_bounds(s.alpha[0], s.alpha[2], tuple(s.tclamp), s.balance, s.split)
-    if snap_bounds is not None:      # moves are checked exactly; never looser than the certificate
-        snap_lo, snap_hi = Fraction(str(snap_lo)), Fraction(str(snap_hi))
-        if cert is not None:
-            snap_lo, snap_hi = max(snap_lo, cert.lo), min(snap_hi, cert.hi)
+    snap_mode, snap_lo, snap_hi = _snap_settings(snap, snap_bounds, s.tclamp, cert)
     user_f = CutFunction3(f)
     evaluate = Clipped3(user_f, s.box)
     unit = s.h_min / 2.0
@@ -443,6 +481,16 @@ def mesh_surface_graded(f, bbox, h_min, *, alpha=DEFAULT_ALPHA, balance="edge", 
         bk = per_class(s.tclamp)[cls]
         tc = np.clip(t, np.where(trans_v[u], bk, 0.0), np.where(trans_v[v], 1.0 - bk, 1.0))
         out_cuts = world[u] + step * (unit * tc)[:, None]
+    twarps = 0
+    t3b = time.perf_counter()
+    if snap_mode == "all":           # verified warps of transition vertices
+        ends = np.concatenate([grid[v] - grid[u], grid[u] - grid[v]])
+        tie = _lex_rank(ends).reshape(2, -1).T
+        P2, S2, K2, tw, tt = warp_transitions(
+            tets, grid, w.points, w.sign, trans_v, edges, t, lengths, w.kept, cut_points, out_cuts,
+            per_class(s.tclamp)[cls], tie, snap_lo, snap_hi, s.face_rule)
+        twarps = int(tw.sum())
+        w = Warp(P2, S2, w.warped | tw, np.where(tw, tt, w.target), K2)
     t4 = time.perf_counter()
     border = (F.kind == BOUNDARY) | (F.kind == BOUNDARY_BISECTED)
     if (w.sign[tets[border]] < 0).any():
@@ -466,14 +514,17 @@ def mesh_surface_graded(f, bbox, h_min, *, alpha=DEFAULT_ALPHA, balance="edge", 
                            np.full(cut_sel.size, POINT_CUT, dtype=np.int8)])
     psource = np.concatenate([lat_ids, kept[cut_sel]])
     T = new_id[out]
+    t4b = time.perf_counter()
     snapped = 0
-    if snap_bounds is not None:      # clamped cut points back towards their true positions
+    if snap_mode is not None:        # clamped cut points back towards their true positions
         ce = kept[cut_sel]
         clamped = np.flatnonzero(np.abs(tc[ce] - t[ce]) > 0)
         if clamped.size:
             pts, moved = snap_back(pts, T, lat_ids.size + clamped, cut_points[ce[clamped]],
                                    snap_lo, snap_hi)
             snapped = int(moved.sum())
+    accuracy = boundary_accuracy(pts, T, lat_ids.size, cut_points[kept[cut_sel]], lengths[kept[cut_sel]],
+                                 unit, s.h_min)
     t5 = time.perf_counter()
     lo, hi = (None, None) if cert is None else (cert.lo, cert.hi)
     bad = failing_tetrahedra(pts, T, lo, hi)
@@ -491,9 +542,10 @@ def mesh_surface_graded(f, bbox, h_min, *, alpha=DEFAULT_ALPHA, balance="edge", 
         dihedral_bounds=(0.0, None) if cert is None else (float(cert.lo), float(cert.hi)),
         certified=cert is not None, certificate=None if cert is None else cert.source, graded="surface", alpha=dict(zip(EDGE_CLASSES, s.alpha)),
         balance=s.balance, depth=s.depth, face_rule=s.face_rule, warp_rule=s.warp_rule,
-        edge_rule=er, split=s.split, transition_beta=s.beta, transition_clamp=s.tclamp, snapped=snapped, refinement_rounds=rounds, deviation=0.0 if er is None else er.deviation(), template_kind=F.kind, template_level=F.level,
-        seconds={"octree": t1 - t0, "fill": t2 - t1, "cuts": t3 - t2, "warp": t4 - t3,
-                 "stencils": t5 - t4, "verify": t6 - t5},
+        edge_rule=er, split=s.split, transition_beta=s.beta, transition_clamp=s.tclamp,
+        snap=snap_mode, snapped=snapped, transition_warps=twarps, **accuracy, refinement_rounds=rounds, deviation=0.0 if er is None else er.deviation(), template_kind=F.kind, template_level=F.level,
+        seconds={"octree": t1 - t0, "fill": t2 - t1, "cuts": t3 - t2, "warp": t3b - t3,
+                 "stencils": t4b - t4, "snap": (t4 - t3b) + (t5 - t4b), "verify": t6 - t5},
         diagnostics=dict(cut_edges=edges, t=t, warp_target=w.target, sign=sign))
     m = TetMesh(points=pts, tetrahedra=T, point_kind=kind, point_source=psource, tet_source=source,
                    grid=grid, background=tets, lattice_origin=s.origin, bbox=s.box, h=s.h_min,
