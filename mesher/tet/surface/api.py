@@ -339,12 +339,24 @@ def mesh_surface_graded(f, bbox, h_min, *, alpha=DEFAULT_ALPHA, balance="edge", 
         from each transition end of its edge; the other vertices warp as in the uniform
         model (``alpha``, ``warp_rule="own"``). The boundary lies off the surface only
         near transition vertices, by at most ``beta_k`` of the edge.
+    snap : None, True, "cuts" or False
+        The snap-back after ``transition_clamp`` (``snap.py``, ``twarp.py``): first each
+        transition vertex whose nearest surviving cut point lies at ``t < beta_k`` from it
+        warps onto it (its sign becomes 0, its templates are stencilled again), then each
+        cut point still clamped moves back towards its true cut point by the largest
+        passing fraction; a move is kept only where every output tetrahedron it changes stays
+        positively oriented with its dihedral angles inside the bounds, decided exactly on the
+        floats. Verified on the returned floats, outside the certificate's model.
+        ``None`` (default): on when a certificate covers the settings (its bounds), off
+        otherwise; ``True``: on (without a certificate ``snap_bounds`` is needed);
+        ``"cuts"``: the cut points only; ``False``: off (the certificate's own model).
     snap_bounds : (min_deg, max_deg), optional
-        With ``transition_clamp``: move each clamped cut point back towards its true cut
-        point (the whole way, half or a quarter) wherever every tetrahedron containing it
-        stays positively oriented with its dihedral angles in these bounds, decided exactly
-        on the floats; narrowed to the certificate's bounds when one covers the settings
-        (verified on the returned floats, outside the certificate's model; ``stats["snapped"]``).
+        The bounds the snap-back checks its moves against: at most as loose as the
+        certificate's when one covers the settings (looser ones are refused), required
+        without one. The boundary's accuracy is in ``stats["boundary_off_surface"]``
+        (fraction of boundary vertices off the surface) and ``stats["boundary_deviation"]``
+        (max and median, over the off ones, of the distance along its edge to the true cut
+        point, in ``h_min`` and as a fraction of the edge).
     split : {"x", "centred"}
         The transition fill of a split face (model section 2a): Labelle & Shewchuk's
         quadrisected and half-pyramid templates, or the ``centred`` fill (each quarter's
