@@ -500,7 +500,7 @@ def mesh_surface_graded(f, bbox, h_min, *, alpha=DEFAULT_ALPHA, balance="edge", 
         tie = _lex_rank(ends).reshape(2, -1).T
         P2, S2, K2, tw, tt = warp_transitions(
             tets, grid, w.points, w.sign, trans_v, edges, t, lengths, w.kept, cut_points, out_cuts,
-            per_class(s.tclamp)[cls], tie, snap_lo, snap_hi, s.face_rule)
+            per_class(s.alpha)[cls], tie, snap_lo, snap_hi, s.face_rule)
         twarps = int(tw.sum())
         w = Warp(P2, S2, w.warped | tw, np.where(tw, tt, w.target), K2)
     t4 = time.perf_counter()
@@ -535,8 +535,8 @@ def mesh_surface_graded(f, bbox, h_min, *, alpha=DEFAULT_ALPHA, balance="edge", 
             pts, moved = snap_back(pts, T, lat_ids.size + clamped, cut_points[ce[clamped]],
                                    snap_lo, snap_hi)
             snapped = int(moved.sum())
-    accuracy = boundary_accuracy(pts, T, lat_ids.size, cut_points[kept[cut_sel]], lengths[kept[cut_sel]],
-                                 unit, s.h_min)
+    accuracy = boundary_accuracy(pts, lat_ids.size, (w.sign[lat_ids] == 0).sum(), cut_points[kept[cut_sel]],
+                                 lengths[kept[cut_sel]], unit, s.h_min)
     t5 = time.perf_counter()
     lo, hi = (None, None) if cert is None else (cert.lo, cert.hi)
     bad = failing_tetrahedra(pts, T, lo, hi)

@@ -54,10 +54,11 @@ def snap_back(points, tets, movable, target, lo, hi, seed=0, fractions=FRACTIONS
     largest of ``fractions`` of its remaining way whose tetrahedra all pass (the fraction
     1 puts it exactly on its target); a later pass retries the points not yet there."""
     P = points.copy()
-    T = np.asarray(tets)
     n = P.shape[0]
     cand = np.zeros(n, dtype=bool)
     cand[movable] = True
+    T = np.asarray(tets)
+    T = T[cand[T].any(axis=1)]                     # the tetrahedra a move can change
     goal = np.zeros_like(P)
     goal[movable] = target
     there = np.zeros(n, dtype=bool)
