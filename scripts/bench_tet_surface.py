@@ -27,8 +27,9 @@ vertices, then cut points): tetrahedra, dihedral angles, the boundary's accuracy
 ``stats`` (off-surface fraction; max and median deviation of the off vertices along their
 edges, of ``|e|`` and in ``h_min``), the exact distance to the surface for the ball and the
 torus (boundary vertices, and the max over a 28-point barycentric grid of every boundary
-triangle), median time; beside the uniform-surface mesh at ``h_min`` and, for the same
-accuracy, at ``2, 4, 8 h_min``.
+triangle), median time; beside the graded mesh without any rule (same size field, no
+bound) and the uniform-surface mesh at ``h_min`` and, for the same accuracy, at ``2, 4, 8
+h_min``.
 
 Usage: python scripts/bench_tet_surface.py [--repeats N] [--inputs ball,torus,blobs] [--h H] [--alpha A,F,B]
        [--warp-rule own|shortest|clamped] [--transition-clamp BETA [--balance B] [--split S]]
@@ -110,6 +111,7 @@ def _surface_distance(name, m):
 
 
 def snap_table(args):
+    from mesher.core.errors import InvertedError
     from mesher.tet import mesh_surface_graded
 
     print("| input | h_min | beta | mesher | tetrahedra | min / max dihedral | boundary vertices | off | "
@@ -124,6 +126,8 @@ def snap_table(args):
             runs = [(f"uniform surface at {k} h_min", None, 1,
                      lambda k=k: mesh_surface_graded(f, box, h * k, alpha=UA, balance="corner"))
                     for k in ((1, 2, 4, 8) if name != "blobs" else (1,))]
+            runs.append(("graded, no rule (no bound certified)", None, args.repeats,
+                         lambda: mesh_surface_graded(f, box, h, alpha=UA, balance="corner", size=size)))
             for beta in (float(x) for x in args.betas.split(",")):
                 for label, sn in (("T(beta) clamp alone", False), ("+ snap cut points", "cuts"),
                                   ("+ snap, default (warps, cut points)", None)):
@@ -131,7 +135,11 @@ def snap_table(args):
                         f, box, h, alpha=UA, balance="corner", size=size, transition_clamp=(beta,) * 3,
                         snap=sn)))
             for label, beta, reps, fn in runs:
-                m, sec = _run(fn, reps)
+                try:
+                    m, sec = _run(fn, reps)
+                except InvertedError as exc:
+                    print(f"| {name} | {h} | - | {label} | refused: {exc.failing.size} inverted | | | | | | | |")
+                    continue
                 q = m.quality()
                 st = m.stats
                 d = st["boundary_deviation"]

@@ -112,3 +112,34 @@ def test_snap_without_certificate_uses_the_given_bounds():
     q = m0.quality()
     lo, hi = min(5.0, q["min_dihedral"]), max(170.0, q["max_dihedral"])
     assert failing_tetrahedra(m.points, m.tetrahedra, lo - 1e-9, hi + 1e-9).size == 0
+
+
+def test_rejected_warps_keep_the_clamp_and_warped_vertices_keep_the_bounds():
+    """Bounds tighter than the certificate's, (15, 150): some transition warps are refused
+    (measured 51 of 441 on this ball) and some boundary stays off; every tetrahedron at a
+    warped transition vertex is inside (15, 150) exactly (the others inside the
+    certificate's bounds, ``check_mesh``), and some cut points stay off their true
+    position (by at most the clamp)."""
+    b = shapes.ball()
+    m = mesh_surface_graded(b, b.bbox, 0.05, alpha=UA, balance="corner", size=_size,
+                            transition_clamp=(0.46,) * 3, snap_bounds=(15, 150))
+    check_mesh(m)
+    st = m.stats
+    assert st["transition_warps"] > 100 and st["transition_warps_rejected"] > 10
+    assert 0 < st["boundary_off_surface"] < 0.5
+    trans = np.zeros(m.grid.shape[0], dtype=bool)
+    trans[m.background[np.isin(st["template_kind"], TRANSITION)].ravel()] = True
+    moved = np.zeros(m.points.shape[0], dtype=bool)
+    w = np.flatnonzero(m.point_kind == 1)
+    moved[w[trans[m.point_source[w]]]] = True
+    sel = moved[m.tetrahedra].any(axis=1)
+    assert sel.sum() > 500
+    assert failing_tetrahedra(m.points, m.tetrahedra[sel], 15, 150).size == 0
+    D = st["diagnostics"]
+    cut = np.flatnonzero(m.point_kind == 2)
+    e = D["cut_edges"][m.point_source[cut]]
+    a = np.asarray(m.lattice_origin) + (m.h / 2) * m.grid[e[:, 0]]
+    z = np.asarray(m.lattice_origin) + (m.h / 2) * m.grid[e[:, 1]]
+    tt = np.linalg.norm(m.points[cut] - a, axis=1) / np.linalg.norm(z - a, axis=1)
+    gap = np.abs(tt - D["t"][m.point_source[cut]])
+    assert (gap > 1e-6).any() and (gap <= 0.46 + 1e-9).all()

@@ -341,8 +341,8 @@ def mesh_surface_graded(f, bbox, h_min, *, alpha=DEFAULT_ALPHA, balance="edge", 
         near transition vertices, by at most ``beta_k`` of the edge.
     snap : None, True, "cuts" or False
         The snap-back after ``transition_clamp`` (``snap.py``, ``twarp.py``): first each
-        transition vertex whose nearest surviving cut point lies at ``t < beta_k`` from it
-        warps onto it (its sign becomes 0, its templates are stencilled again), then each
+        transition vertex whose nearest surviving cut point lies at ``t < alpha_k`` from it
+        (the uniform warp test) warps onto it (its sign becomes 0, its templates are stencilled again), then each
         cut point still clamped moves back towards its true cut point by the largest
         passing fraction; a move is kept only where every output tetrahedron it changes stays
         positively oriented with its dihedral angles inside the bounds, decided exactly on the
@@ -493,12 +493,12 @@ def mesh_surface_graded(f, bbox, h_min, *, alpha=DEFAULT_ALPHA, balance="edge", 
         bk = per_class(s.tclamp)[cls]
         tc = np.clip(t, np.where(trans_v[u], bk, 0.0), np.where(trans_v[v], 1.0 - bk, 1.0))
         out_cuts = world[u] + step * (unit * tc)[:, None]
-    twarps = 0
+    twarps = trejected = 0
     t3b = time.perf_counter()
     if snap_mode == "all":           # verified warps of transition vertices
         ends = np.concatenate([grid[v] - grid[u], grid[u] - grid[v]])
         tie = _lex_rank(ends).reshape(2, -1).T
-        P2, S2, K2, tw, tt = warp_transitions(
+        P2, S2, K2, tw, tt, trejected = warp_transitions(
             tets, grid, w.points, w.sign, trans_v, edges, t, lengths, w.kept, cut_points, out_cuts,
             per_class(s.alpha)[cls], tie, snap_lo, snap_hi, s.face_rule)
         twarps = int(tw.sum())
@@ -555,7 +555,8 @@ def mesh_surface_graded(f, bbox, h_min, *, alpha=DEFAULT_ALPHA, balance="edge", 
         certified=cert is not None, certificate=None if cert is None else cert.source, graded="surface", alpha=dict(zip(EDGE_CLASSES, s.alpha)),
         balance=s.balance, depth=s.depth, face_rule=s.face_rule, warp_rule=s.warp_rule,
         edge_rule=er, split=s.split, transition_beta=s.beta, transition_clamp=s.tclamp,
-        snap=snap_mode, snapped=snapped, transition_warps=twarps, **accuracy, refinement_rounds=rounds, deviation=0.0 if er is None else er.deviation(), template_kind=F.kind, template_level=F.level,
+        snap=snap_mode, snapped=snapped, transition_warps=twarps,
+        transition_warps_rejected=trejected, **accuracy, refinement_rounds=rounds, deviation=0.0 if er is None else er.deviation(), template_kind=F.kind, template_level=F.level,
         seconds={"octree": t1 - t0, "fill": t2 - t1, "cuts": t3 - t2, "warp": t3b - t3,
                  "stencils": t4b - t4, "snap": (t4 - t3b) + (t5 - t4b), "verify": t6 - t5},
         diagnostics=dict(cut_edges=edges, t=t, warp_target=w.target, sign=sign))

@@ -55,7 +55,7 @@ def _candidates(V, trans_v, edges, t, lengths, kept, reach, tie):
 def warp_transitions(tets, grid, lattice, sign, trans_v, edges, t, lengths, kept,
                      cut_true, cut_out, reach, tie, lo, hi, face_rule, seed=0):
     """Warp what can be warped; returns ``(lattice points, sign, kept, warped mask, target
-    edge per vertex or -1)`` (the inputs are not changed).
+    edge per vertex or -1, rejected candidates)`` (the inputs are not changed).
 
     ``tets`` the templates (T, 4), ``grid`` their integer points, ``lattice`` and ``sign``
     the vertices after the uniform warping, ``edges``/``t``/``lengths``/``kept`` the cut
@@ -102,4 +102,4 @@ def warp_transitions(tets, grid, lattice, sign, trans_v, edges, t, lengths, kept
         P[ok_v] = goal[ok_v]
         K &= ~(ok_v[u] | ok_v[v])
         warped |= ok_v
-    return P, S, K, warped, np.where(warped, target, -1)
+    return P, S, K, warped, np.where(warped, target, -1), int(has.sum() - warped.sum())
