@@ -10,7 +10,7 @@ bound fails (orientation, min, max) and which template kind the failing tetrahed
 from; plus the edge class of the cut point and whether an end is a transition vertex.
 
 Usage: python scripts/diagnose_tet_surface_snap.py [--inputs ball,torus] [--h 0.05,0.025]
-       [--beta 0.46] [--snap default|off|on]
+       [--beta 0.46] [--snap default|off|on|cuts] [--snap-bounds LO HI]
 """
 
 from __future__ import annotations
@@ -111,7 +111,9 @@ def main(argv=None):
     ap.add_argument("--inputs", default="ball,torus")
     ap.add_argument("--h", default="0.05,0.025")
     ap.add_argument("--beta", type=float, default=0.46)
-    ap.add_argument("--snap", choices=("default", "off", "on"), default="default")
+    ap.add_argument("--snap", choices=("default", "off", "on", "cuts"), default="default")
+    ap.add_argument("--snap-bounds", type=float, nargs=2, default=None, metavar=("LO", "HI"),
+                    help="bounds tighter than the certificate's for the snap-back's moves")
     args = ap.parse_args(argv)
     from mesher.tet import mesh_surface_graded, shapes
 
@@ -123,19 +125,16 @@ def main(argv=None):
                 (x - p[0]) ** 2 + (y - p[1]) ** 2 + (z - p[2]) ** 2)
             kw = dict(alpha=UA, balance="corner", size=size, transition_clamp=(args.beta,) * 3)
             if args.snap != "default":
-                kw["snap"] = args.snap == "on"
-            try:
-                m = mesh_surface_graded(s, s.bbox, h, **kw)
-            except TypeError:            # a mesher without the snap switch
-                kw.pop("snap", None)
-                if args.snap == "on":
-                    kw["snap_bounds"] = (0.0, 180.0)
-                m = mesh_surface_graded(s, s.bbox, h, **kw)
-            lo, hi = m.stats["dihedral_bounds"]
+                kw["snap"] = "cuts" if args.snap == "cuts" else args.snap == "on"
+            if args.snap_bounds:
+                kw["snap_bounds"] = tuple(args.snap_bounds)
+            m = mesh_surface_graded(s, s.bbox, h, **kw)
+            lo, hi = args.snap_bounds or m.stats["dihedral_bounds"]
             q = m.quality()
             print(f"{name} h_min {h} beta {args.beta}: {q['tetrahedra']} tets, "
                   f"{q['min_dihedral']:.4f} / {q['max_dihedral']:.4f} deg, bounds [{lo}, {hi}]")
-            print("  boundary:", boundary_report(name, m))
+            print("  boundary:", boundary_report(name, m), "transition warps:",
+                  m.stats.get("transition_warps"), "refused:", m.stats.get("transition_warps_rejected"))
             print("  still off, moved alone to the surface:", why(name, m, lo, hi))
 
 

@@ -33,7 +33,7 @@ def _sphere_distance(m):
 
 def test_snap_default_brings_the_ball_boundary_onto_the_sphere(ball_meshes):
     """Graded ball, h_min 0.05, T(0.46): measured 83.8 % of the boundary vertices off the
-    sphere under the clamp alone, 20.6 % after the cut-point snap, 0 % with the verified
+    sphere under the clamp alone, 20.7 % after the cut-point snap, 0 % with the verified
     warps of transition vertices (the default); asserted with margin. Every mesh conforming,
     inside the certificate's bounds exactly."""
     clamp, cuts, default = (ball_meshes[k] for k in (False, "cuts", None))
@@ -116,7 +116,7 @@ def test_snap_without_certificate_uses_the_given_bounds():
 
 def test_rejected_warps_keep_the_clamp_and_warped_vertices_keep_the_bounds():
     """Bounds tighter than the certificate's, (15, 150): some transition warps are refused
-    (measured 51 of 441 on this ball) and some boundary stays off; every tetrahedron at a
+    (measured 56 of 441 on this ball) and some boundary stays off; every tetrahedron at a
     warped transition vertex is inside (15, 150) exactly (the others inside the
     certificate's bounds, ``check_mesh``), and some cut points stay off their true
     position (by at most the clamp)."""

@@ -224,11 +224,6 @@ def shortest_incident2(tets: np.ndarray, grid: np.ndarray) -> np.ndarray:
     return r2
 
 
-#: ``snap`` values: verified warps of transition vertices then cut points (True), cut points
-#: only (``"cuts"``), none (False).
-SNAP_MODES = (True, "cuts", False)
-
-
 def _snap_settings(snap, snap_bounds, tclamp, cert):
     """``(mode, lo, hi)``: the snap-back after the transition clamp, checked. ``mode`` is
     None (off), ``"all"`` or ``"cuts"``; the bounds are the certificate's, or tighter ones
@@ -342,11 +337,13 @@ def mesh_surface_graded(f, bbox, h_min, *, alpha=DEFAULT_ALPHA, balance="edge", 
     snap : None, True, "cuts" or False
         The snap-back after ``transition_clamp`` (``snap.py``, ``twarp.py``): first each
         transition vertex whose nearest surviving cut point lies at ``t < alpha_k`` from it
-        (the uniform warp test) warps onto it (its sign becomes 0, its templates are stencilled again), then each
-        cut point still clamped moves back towards its true cut point by the largest
-        passing fraction; a move is kept only where every output tetrahedron it changes stays
-        positively oriented with its dihedral angles inside the bounds, decided exactly on the
-        floats. Verified on the returned floats, outside the certificate's model.
+        (the uniform warp test) warps onto it (its sign becomes 0, its templates are
+        stencilled again), then each cut point still clamped moves back towards its true
+        cut point by the largest passing fraction; a move is kept only where every output
+        tetrahedron it changes stays positively oriented with its dihedral angles inside
+        the bounds, decided exactly on the floats. Verified on the returned floats, outside
+        the certificate's model (``stats["snap"]``, ``["transition_warps"]``,
+        ``["transition_warps_rejected"]``, ``["snapped"]``).
         ``None`` (default): on when a certificate covers the settings (its bounds), off
         otherwise; ``True``: on (without a certificate ``snap_bounds`` is needed);
         ``"cuts"``: the cut points only; ``False``: off (the certificate's own model).

@@ -35,9 +35,10 @@ def _ok(P, lo, hi):
 
 def independent(pending, T, rng):
     """A mask of ``pending`` vertices no two of which share a row of ``T`` (each has the
-    greatest random priority in every row it is in: Luby's rule)."""
+    greatest random priority in every row it is in: Luby's rule; the priorities are a
+    permutation, so no two are equal)."""
     n = pending.size
-    pri = np.where(pending, rng.random(n), -1.0)
+    pri = np.where(pending, rng.permutation(n), -1)
     tp = pri[T]
     best = tp.max(axis=1)
     lose = np.zeros(n, dtype=bool)
