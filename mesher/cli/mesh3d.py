@@ -64,8 +64,9 @@ def add_parser(sub) -> None:
     p.add_argument("--transition-clamp", type=float, default=None, metavar="BETA",
                    help="with --surface-graded: the transition clamp rule (transition vertices never warp, "
                         "their cut points at t >= BETA; the boundary leaves the surface there by at most "
-                        "BETA of the edge); certified for BETA 0.398822 0.4 0.45 0.455506 0.46 with "
-                        "--balance corner (0.46 also edge); default alpha then (0.285112, 0.3, 0.398822)")
+                        "BETA of the edge, until --snap brings it back); certified for BETA 0.398822 0.4 "
+                        "0.45 0.455506 0.46 with --balance corner (0.46 also edge); default alpha then "
+                        "(0.285112, 0.3, 0.398822)")
     p.add_argument("--split", choices=("x", "centred"), default=None,
                    help="with --surface-graded: transition fill of a split face (default x, Labelle & "
                         "Shewchuk's; centred certified at BETA 0.45, corner and edge balance)")
