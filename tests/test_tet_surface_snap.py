@@ -2,8 +2,12 @@
 the default under a certified ``transition_clamp``, measured against the clamp alone, the
 boundary accuracy in ``stats``, the largest feasible fraction, and bad input."""
 
+import os
+
 import numpy as np
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 from test_tet_mesher import check_mesh
 
 from mesher.core.errors import MeshError
@@ -143,3 +147,33 @@ def test_rejected_warps_keep_the_clamp_and_warped_vertices_keep_the_bounds():
     tt = np.linalg.norm(m.points[cut] - a, axis=1) / np.linalg.norm(z - a, axis=1)
     gap = np.abs(tt - D["t"][m.point_source[cut]])
     assert (gap > 1e-6).any() and (gap <= 0.46 + 1e-9).all()
+
+
+@settings(max_examples=int(os.environ.get("FUZZ_EXAMPLES", "3")), deadline=None,
+          suppress_health_check=[HealthCheck.too_slow])
+@given(kind=st.sampled_from(["ball", "torus"]), c=st.tuples(*[st.floats(-0.2, 0.2)] * 3),
+       r=st.floats(0.6, 1.0), grade=st.floats(0.1, 0.8), tighten=st.floats(0.0, 6.0),
+       split=st.sampled_from(["x", "centred"]))
+def test_random_snaps_keep_the_given_bounds(kind, c, r, grade, tighten, split):
+    """Random balls and tori, graded, under a certified clamp (0.46, or 0.45 centred), the
+    snap-back's bounds tightened by a random amount: the mesh inside the certificate's
+    bounds and every tetrahedron at a warped transition vertex inside the tightened ones,
+    exactly; no more boundary vertices off, and none further off, than under the clamp alone."""
+    s = shapes.ball(c, r) if kind == "ball" else shapes.torus(c, r, 0.35)
+    beta, lo = (0.46, 8.72) if split == "x" else (0.45, 8.615)
+    bounds = (lo + tighten, 164.7381 - 2 * tighten)
+    kw = dict(alpha=UA, balance="corner", split=split, size=lambda x, y, z: 0.1 + grade * np.abs(x - c[0]),
+              transition_clamp=(beta,) * 3)
+    m0 = mesh_surface_graded(s, s.bbox, 0.1, snap=False, **kw)
+    m = mesh_surface_graded(s, s.bbox, 0.1, snap_bounds=bounds, **kw)
+    assert failing_tetrahedra(m.points, m.tetrahedra, lo, 164.7381).size == 0
+    trans = np.zeros(m.grid.shape[0], dtype=bool)
+    trans[m.background[np.isin(m.stats["template_kind"], TRANSITION)].ravel()] = True
+    w = np.flatnonzero(m.point_kind == 1)
+    moved = np.zeros(m.points.shape[0], dtype=bool)
+    moved[w[trans[m.point_source[w]]]] = True
+    sel = moved[m.tetrahedra].any(axis=1)
+    assert failing_tetrahedra(m.points, m.tetrahedra[sel], *bounds).size == 0
+    off = [round(x.stats["boundary_off_surface"] * x.stats["boundary_vertices"]) for x in (m0, m)]
+    assert off[1] <= off[0]
+    assert m.stats["boundary_deviation"]["max_edge"] <= m0.stats["boundary_deviation"]["max_edge"] + 1e-12
