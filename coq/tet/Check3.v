@@ -1,0 +1,404 @@
+(** * The checker of a 3D certificate's families, and its soundness.
+
+    [decide] decides one condition of one family on its whole box from the signs of the
+    coefficients of the forms of [Forms3] (all of one strict sign for the orientation; [D]
+    of the right sign, or [den^2 T^2 |e|^2 - num^2 D^2 >= 0], for a dihedral bound, as
+    [certificates/check_tet.py]'s [decide_box]).  The box is computed here from the
+    descriptors and the model's fractions ([seg]), scaled to integers by the least common
+    multiple of the denominators (checked to divide).  [check_cert_sound]: a certificate
+    passing [check_cert] satisfies [Spec3.family_holds] for every listed family. *)
+
+From Coq Require Import Reals QArith Qreals ZArith List Lra Psatz Bool.
+From GradedMesh Require Import Tangent.
+From GradedMesh3 Require Import Spec3 Poly3 Geom3 Forms3.
+Import ListNotations.
+Open Scope R_scope.
+
+Inductive cond := CT | CLo (e : nat) | CUp (e : nat).
+
+(** The six edges [(i, j)] with the two other vertices [(k, l)]. *)
+Definition edge (e : nat) : nat * nat * nat * nat :=
+  match e with
+  | O => (0, 1, 2, 3) | 1 => (0, 2, 1, 3) | 2 => (0, 3, 1, 2)
+  | 3 => (1, 2, 0, 3) | 4 => (1, 3, 0, 2) | _ => (2, 3, 0, 1)
+  end%nat.
+
+Definition conds : list cond :=
+  [CT; CLo 0; CLo 1; CLo 2; CLo 3; CLo 4; CLo 5; CUp 0; CUp 1; CUp 2; CUp 3; CUp 4; CUp 5]%nat.
+
+Definition qform (t : Q) (T E D : pol) : pol :=
+  psub (pmul (pc (Zpos (Qden t) * Zpos (Qden t))) (pmul (pmul T T) E))
+       (pmul (pc (Qnum t * Qnum t)) (pmul D D)).
+
+Definition decide (sg : Z) (tl tu : Q) (E : four (zpt * zpt)) (c : cond) : bool :=
+  let h := forms E in
+  let T := tform h in
+  match c with
+  | CT => pnonneg (psub (pmul (pc sg) T) (wprod h))
+  | CLo e => let '(i, j, k, l) := edge e in
+      let D := dotP (nform h i j k) (nform h i j l) in
+      pnonneg (popp D) || pnonneg (qform tl T (dotP (eform h i j) (eform h i j)) D)
+  | CUp e => let '(i, j, k, l) := edge e in
+      let D := dotP (nform h i j k) (nform h i j l) in
+      pnonneg D || pnonneg (qform tu T (dotP (eform h i j) (eform h i j)) D)
+  end.
+
+Definition Tv (Y : four point) : R := orientation (pick Y 0) (pick Y 1) (pick Y 2) (pick Y 3).
+Definition Dv (Y : four point) (i j k l : nat) : R :=
+  dot (cross (vsub (pick Y j) (pick Y i)) (vsub (pick Y k) (pick Y i)))
+      (cross (vsub (pick Y j) (pick Y i)) (vsub (pick Y l) (pick Y i))).
+Definition Ev (Y : four point) (i j : nat) : R :=
+  dot (vsub (pick Y j) (pick Y i)) (vsub (pick Y j) (pick Y i)).
+
+Definition holds (sg : Z) (tl tu : Q) (Y : four point) (c : cond) : Prop :=
+  match c with
+  | CT => 0 < IZR sg * Tv Y
+  | CLo e => let '(i, j, k, l) := edge e in
+      Dv Y i j k l <= 0 \/ Q2R tl * Q2R tl * (Dv Y i j k l * Dv Y i j k l) <= Tv Y * Tv Y * Ev Y i j
+  | CUp e => let '(i, j, k, l) := edge e in
+      0 <= Dv Y i j k l \/ Q2R tu * Q2R tu * (Dv Y i j k l * Dv Y i j k l) <= Tv Y * Tv Y * Ev Y i j
+  end.
+
+Lemma qform_ok t T E D :
+  0 <= IZR (Zpos (Qden t) * Zpos (Qden t)) * (T * T * E) - IZR (Qnum t * Qnum t) * (D * D) ->
+  Q2R t * Q2R t * (D * D) <= T * T * E.
+Proof.
+  unfold Q2R; rewrite !mult_IZR; intros H.
+  set (n := IZR (Qnum t)) in *; set (d := IZR (Zpos (Qden t))) in *.
+  assert (Hd : 0 < d) by (apply IZR_lt; reflexivity).
+  replace (n * / d * (n * / d) * (D * D)) with ((n * n * (D * D)) / (d * d)) by (field; lra).
+  apply (Rmult_le_reg_r (d * d)); [nra |].
+  replace (n * n * (D * D) / (d * d) * (d * d)) with (n * n * (D * D)) by (field; lra).
+  nra.
+Qed.
+
+Lemma decide_sound sg tl tu E v c :
+  unit4 v -> decide sg tl tu E c = true -> holds sg tl tu (points E v) c.
+Proof.
+  intros Hv Hd; pose proof (forms_evaluate E v) as Hev; pose proof (env_ok_unit v Hv) as Hl.
+  set (h := forms E) in *; set (Y := points E v) in *; set (l := env v) in *.
+  destruct c as [| e | e]; unfold decide in Hd; fold h in Hd; unfold holds.
+  - apply (pnonneg_ok _ l Hl) in Hd.
+    rewrite ev_sub, ev_mul, ev_c, (tform_ev _ _ _ Hev), (wprod_ev _ _ _ Hev) in Hd.
+    unfold Tv; lra.
+  - destruct (edge e) as [[[i j] k] m].
+    apply orb_true_iff in Hd; destruct Hd as [Hd | Hd]; apply (pnonneg_ok _ l Hl) in Hd.
+    + left; rewrite ev_opp, ev_dotP, !(nform_ev _ _ _ _ _ _ Hev) in Hd; unfold Dv; lra.
+    + right; apply qform_ok; unfold qform in Hd.
+      rewrite ev_sub, !ev_mul, !ev_c, !ev_dotP, !(nform_ev _ _ _ _ _ _ Hev),
+        (eform_ev _ _ _ _ _ Hev), (tform_ev _ _ _ Hev) in Hd.
+      unfold Dv, Ev, Tv; exact Hd.
+  - destruct (edge e) as [[[i j] k] m].
+    apply orb_true_iff in Hd; destruct Hd as [Hd | Hd]; apply (pnonneg_ok _ l Hl) in Hd.
+    + left; rewrite ev_dotP, !(nform_ev _ _ _ _ _ _ Hev) in Hd; unfold Dv; lra.
+    + right; apply qform_ok; unfold qform in Hd.
+      rewrite ev_sub, !ev_mul, !ev_c, !ev_dotP, !(nform_ev _ _ _ _ _ _ Hev),
+        (eform_ev _ _ _ _ _ Hev), (tform_ev _ _ _ Hev) in Hd.
+      unfold Dv, Ev, Tv; exact Hd.
+Qed.
+
+(** ** A positive scaling changes no condition *)
+
+Definition spt (s : R) (p : point) : point := Pt (s * px p) (s * py p) (s * pz p).
+Definition scale4 (s : R) (Y : four point) : four point :=
+  match Y with (a, b, c, d) => (spt s a, spt s b, spt s c, spt s d) end.
+
+Lemma pick_scale s Y n : pick (scale4 s Y) n = spt s (pick Y n).
+Proof. destruct Y as [[[a b] c] d]; destruct n as [| [| [| n]]]; reflexivity. Qed.
+
+Lemma holds_scale sg tl tu s Y c : 0 < s -> holds sg tl tu (scale4 s Y) c -> holds sg tl tu Y c.
+Proof.
+  intros Hs.
+  assert (ET : Tv (scale4 s Y) = s ^ 3 * Tv Y).
+  { unfold Tv; rewrite !pick_scale; destruct (pick Y 0), (pick Y 1), (pick Y 2), (pick Y 3);
+      unfold orientation, dot, cross, vsub, spt; simpl; ring. }
+  assert (ED : forall i j k l, Dv (scale4 s Y) i j k l = s ^ 4 * Dv Y i j k l).
+  { intros; unfold Dv; rewrite !pick_scale; destruct (pick Y i), (pick Y j), (pick Y k), (pick Y l);
+      unfold dot, cross, vsub, spt; simpl; ring. }
+  assert (EE : forall i j, Ev (scale4 s Y) i j = s ^ 2 * Ev Y i j).
+  { intros; unfold Ev; rewrite !pick_scale; destruct (pick Y i), (pick Y j);
+      unfold dot, vsub, spt; simpl; ring. }
+  assert (H3 : 0 < s ^ 3) by (apply pow_lt; lra).
+  assert (H4 : 0 < s ^ 4) by (apply pow_lt; lra).
+  assert (H8 : 0 < s ^ 8) by (apply pow_lt; lra).
+  destruct c as [| e | e]; unfold holds; [| destruct (edge e) as [[[i j] k] l]..];
+    rewrite ?ET, ?ED, ?EE.
+  - intros H; nra.
+  - intros [H | H]; [left; nra | right].
+    replace (Q2R tl * Q2R tl * (s ^ 4 * Dv Y i j k l * (s ^ 4 * Dv Y i j k l)))
+      with (s ^ 8 * (Q2R tl * Q2R tl * (Dv Y i j k l * Dv Y i j k l))) in H by ring.
+    replace (s ^ 3 * Tv Y * (s ^ 3 * Tv Y) * (s ^ 2 * Ev Y i j))
+      with (s ^ 8 * (Tv Y * Tv Y * Ev Y i j)) in H by ring.
+    apply (Rmult_le_reg_l (s ^ 8)); assumption.
+  - intros [H | H]; [left; nra | right].
+    replace (Q2R tu * Q2R tu * (s ^ 4 * Dv Y i j k l * (s ^ 4 * Dv Y i j k l)))
+      with (s ^ 8 * (Q2R tu * Q2R tu * (Dv Y i j k l * Dv Y i j k l))) in H by ring.
+    replace (s ^ 3 * Tv Y * (s ^ 3 * Tv Y) * (s ^ 2 * Ev Y i j))
+      with (s ^ 8 * (Tv Y * Tv Y * Ev Y i j)) in H by ring.
+    apply (Rmult_le_reg_l (s ^ 8)); assumption.
+Qed.
+
+(** ** The box of a family, from the descriptors and the model's fractions *)
+
+Definition qpt := (Q * Q * Q)%type.
+Definition qz (p : zpt) : qpt := match p with (x, y, z) => (inject_Z x, inject_Z y, inject_Z z) end.
+Definition qlerp (a b : qpt) (t : Q) : qpt :=
+  match a, b with
+  | (x, y, z), (x', y', z') =>
+      (Qred (x + t * (x' - x)), Qred (y + t * (y' - y)), Qred (z + t * (z' - z)))
+  end.
+Definition qR (p : qpt) : point := match p with (x, y, z) => Pt (Q2R x) (Q2R y) (Q2R z) end.
+
+(** The segment [(u = 0, u = 1)] of a descriptor. *)
+Definition seg (frac : zpt -> zpt -> Q) (d : vdesc) : qpt * qpt :=
+  match d with
+  | Fix p => (qz p, qz p)
+  | Cut u v => (qlerp (qz u) (qz v) (frac u v), qlerp (qz u) (qz v) (1 - frac u v))
+  | Warp p w => (qz p, qlerp (qz p) (qz w) (frac p w))
+  end.
+
+Definition qlt (a b : Q) : bool := negb (Qle_bool b a).
+
+Definition frac_ok (frac : zpt -> zpt -> Q) (d : vdesc) : bool :=
+  match d with
+  | Fix _ => true
+  | Cut u v => qlt 0 (frac u v) && qlt (frac u v) (1 # 2)
+  | Warp p w => qlt 0 (frac p w) && qlt (frac p w) (1 # 2)
+  end.
+
+Lemma Q2R_inject z : Q2R (inject_Z z) = IZR z.
+Proof. unfold Q2R; simpl; field. Qed.
+
+Lemma Qlt_bool_R a b : qlt a b = true -> Q2R a < Q2R b.
+Proof. apply qlt_true. Qed.
+
+Lemma qlerp_R a b t : qR (qlerp a b t) = lerp (qR a) (qR b) (Q2R t).
+Proof.
+  destruct a as [[x y] z], b as [[x' y'] z']; unfold qlerp, qR, lerp; cbn [px py pz].
+  rewrite !Q2R_red, !Q2R_plus, !Q2R_mult, !Q2R_minus; reflexivity.
+Qed.
+
+Lemma qz_R p : qR (qz p) = of_z p.
+Proof. destruct p as [[x y] z]; unfold qz, qR, of_z; rewrite !Q2R_inject; reflexivity. Qed.
+
+Lemma seg_position frac d X :
+  frac_ok frac d = true -> position frac d X ->
+  exists u, 0 <= u <= 1 /\ X = lerp (qR (fst (seg frac d))) (qR (snd (seg frac d))) u.
+Proof.
+  destruct d as [p | u v | p w]; simpl.
+  - intros _ ->; exists 0; split; [lra |]; rewrite qz_R; destruct p as [[x y] z];
+      unfold lerp, of_z; simpl; f_equal; ring.
+  - rewrite andb_true_iff; intros [H0 H1] [t [Ht ->]].
+    apply Qlt_bool_R in H0; apply Qlt_bool_R in H1.
+    replace (Q2R 0) with 0 in H0 by (unfold Q2R; simpl; field).
+    replace (Q2R (1 # 2)) with (1 / 2) in H1 by (unfold Q2R; simpl; field).
+    set (a := Q2R (frac u v)) in *.
+    exists ((t - a) / (1 - 2 * a)); split.
+    + split; [apply Rmult_le_pos; [lra | left; apply Rinv_0_lt_compat; lra] |].
+      apply (Rmult_le_reg_r (1 - 2 * a)); [lra |].
+      unfold Rdiv; rewrite Rmult_assoc, Rinv_l by lra; lra.
+    + rewrite !qlerp_R, !qz_R, Q2R_minus.
+      replace (Q2R 1) with 1 by (unfold Q2R; simpl; field); fold a.
+      destruct u as [[x y] z], v as [[x' y'] z']; unfold lerp, of_z; simpl; f_equal; field; lra.
+  - rewrite andb_true_iff; intros [H0 H1] [s [Hs ->]].
+    apply Qlt_bool_R in H0; apply Qlt_bool_R in H1.
+    replace (Q2R 0) with 0 in H0 by (unfold Q2R; simpl; field).
+    set (a := Q2R (frac p w)) in *.
+    exists (s / a); split.
+    + split; [apply Rmult_le_pos; [lra | left; apply Rinv_0_lt_compat; lra] |].
+      apply (Rmult_le_reg_r a); [lra |].
+      unfold Rdiv; rewrite Rmult_assoc, Rinv_l by lra; lra.
+    + rewrite !qlerp_R, !qz_R; fold a.
+      destruct p as [[x y] z], w as [[x' y'] z']; unfold lerp, of_z; simpl; f_equal; field; lra.
+Qed.
+
+(** ** Integer ends: every coordinate times one positive integer [S] *)
+
+Definition qcoords (p : qpt) : list Q := match p with (x, y, z) => [x; y; z] end.
+Definition all_coords (Q4 : four (qpt * qpt)) : list Q :=
+  match Q4 with
+  | (e0, e1, e2, e3) =>
+      qcoords (fst e0) ++ qcoords (snd e0) ++ qcoords (fst e1) ++ qcoords (snd e1) ++
+      qcoords (fst e2) ++ qcoords (snd e2) ++ qcoords (fst e3) ++ qcoords (snd e3)
+  end.
+Definition scale_of (Q4 : four (qpt * qpt)) : Z :=
+  fold_left (fun s q => Z.lcm s (Zpos (Qden q))) (all_coords Q4) 1%Z.
+Definition divides_all (S : Z) (Q4 : four (qpt * qpt)) : bool :=
+  forallb (fun q => (S mod Zpos (Qden q) =? 0)%Z) (all_coords Q4).
+
+Definition zsc (S : Z) (q : Q) : Z := (Qnum q * (S / Zpos (Qden q)))%Z.
+Definition zpt_sc (S : Z) (p : qpt) : zpt := match p with (x, y, z) => (zsc S x, zsc S y, zsc S z) end.
+Definition int_ends (S : Z) (Q4 : four (qpt * qpt)) : four (zpt * zpt) :=
+  match Q4 with
+  | (e0, e1, e2, e3) =>
+      ((zpt_sc S (fst e0), zpt_sc S (snd e0)), (zpt_sc S (fst e1), zpt_sc S (snd e1)),
+       (zpt_sc S (fst e2), zpt_sc S (snd e2)), (zpt_sc S (fst e3), zpt_sc S (snd e3)))
+  end.
+
+Lemma zsc_R S q : (S mod Zpos (Qden q) = 0)%Z -> IZR (zsc S q) = IZR S * Q2R q.
+Proof.
+  intros H; unfold zsc, Q2R.
+  assert (E : S = (Zpos (Qden q) * (S / Zpos (Qden q)))%Z) by (apply Z.div_exact; [discriminate | exact H]).
+  rewrite mult_IZR; rewrite E at 2; rewrite mult_IZR.
+  field; apply IZR_neq; discriminate.
+Qed.
+
+Lemma zpt_sc_R S p :
+  forallb (fun q => (S mod Zpos (Qden q) =? 0)%Z) (qcoords p) = true ->
+  of_z (zpt_sc S p) = spt (IZR S) (qR p).
+Proof.
+  destruct p as [[x y] z]; simpl; rewrite !andb_true_iff, !Z.eqb_eq; intros [Hx [Hy [Hz _]]].
+  unfold of_z, spt; simpl; rewrite !zsc_R by assumption; reflexivity.
+Qed.
+
+Definition real_points (Q4 : four (qpt * qpt)) (v : four R) : four point :=
+  match Q4, v with
+  | (e0, e1, e2, e3), (v0, v1, v2, v3) =>
+      (lerp (qR (fst e0)) (qR (snd e0)) v0, lerp (qR (fst e1)) (qR (snd e1)) v1,
+       lerp (qR (fst e2)) (qR (snd e2)) v2, lerp (qR (fst e3)) (qR (snd e3)) v3)
+  end.
+
+Lemma lerp_scale s a b u : lerp (spt s a) (spt s b) u = spt s (lerp a b u).
+Proof. unfold lerp, spt; simpl; f_equal; ring. Qed.
+
+Lemma int_points S Q4 v : divides_all S Q4 = true ->
+  points (int_ends S Q4) v = scale4 (IZR S) (real_points Q4 v).
+Proof.
+  destruct Q4 as [[[e0 e1] e2] e3], v as [[[v0 v1] v2] v3].
+  unfold divides_all, all_coords; rewrite !forallb_app, !andb_true_iff.
+  intros [H0 [H1 [H2 [H3 [H4 [H5 [H6 H7]]]]]]]; simpl.
+  rewrite !zpt_sc_R, !lerp_scale by assumption; reflexivity.
+Qed.
+
+(** ** One family *)
+
+Definition fam_segs (frac : zpt -> zpt -> Q) (f : family) : four (qpt * qpt) :=
+  (seg frac (d0 f), seg frac (d1 f), seg frac (d2 f), seg frac (d3 f)).
+
+Definition check_family (frac : zpt -> zpt -> Q) (tl tu : Q) (f : family) : bool :=
+  let Q4 := fam_segs frac f in
+  let S := scale_of Q4 in
+  frac_ok frac (d0 f) && frac_ok frac (d1 f) && frac_ok frac (d2 f) && frac_ok frac (d3 f) &&
+  (0 <? S)%Z && divides_all S Q4 &&
+  forallb (decide (sign f) tl tu (int_ends S Q4)) conds.
+
+Lemma check_family_holds frac tl tu f X0 X1 X2 X3 :
+  check_family frac tl tu f = true ->
+  position frac (d0 f) X0 -> position frac (d1 f) X1 ->
+  position frac (d2 f) X2 -> position frac (d3 f) X3 ->
+  forall c, In c conds -> holds (sign f) tl tu (X0, X1, X2, X3) c.
+Proof.
+  unfold check_family; rewrite !andb_true_iff, Z.ltb_lt, forallb_forall.
+  intros [[[[[[F0 F1] F2] F3] HS] Hdiv] Hall] P0 P1 P2 P3 c Hc.
+  destruct (seg_position _ _ _ F0 P0) as [u0 [U0 E0]].
+  destruct (seg_position _ _ _ F1 P1) as [u1 [U1 E1]].
+  destruct (seg_position _ _ _ F2 P2) as [u2 [U2 E2]].
+  destruct (seg_position _ _ _ F3 P3) as [u3 [U3 E3]].
+  set (v := (u0, u1, u2, u3)).
+  assert (Hv : unit4 v) by (intros [| [| [| n]]]; simpl; assumption).
+  pose proof (decide_sound _ _ _ _ _ _ Hv (Hall c Hc)) as H.
+  rewrite int_points in H by exact Hdiv.
+  apply holds_scale in H; [| apply IZR_lt; exact HS].
+  replace (X0, X1, X2, X3) with (real_points (fam_segs frac f) v)
+    by (unfold real_points, fam_segs, v; rewrite E0, E1, E2, E3; reflexivity).
+  exact H.
+Qed.
+
+(** ** From the thirteen conditions to the angles in degrees *)
+
+Definition bounds_ok (lo hi tl tu : Q) : bool :=
+  qlt 0 lo && qlt lo 90 && qlt 90 hi && qlt hi 180 && qlt 0 tl && qlt 0 tu &&
+  tan_check lo tl && tan_check (180 - hi) tu.
+
+Lemma Q2R_lit (n : Z) : Q2R (inject_Z n) = IZR n.
+Proof. apply Q2R_inject. Qed.
+
+Lemma angle_of_tan th t :
+  qlt 0 th = true -> qlt th 90 = true -> tan_check th t = true ->
+  Q2R th * PI / 180 <= atan (Q2R t).
+Proof.
+  intros H0 H90 Ht; apply qlt_true in H0; apply qlt_true in H90; apply tan_check_sound in Ht.
+  replace (Q2R 0) with 0 in H0 by (unfold Q2R; simpl; field).
+  replace (Q2R 90) with 90 in H90 by (unfold Q2R; simpl; field).
+  pose proof PI_RGT_0.
+  assert (Hy : - (PI / 2) < Q2R th * PI / 180 < PI / 2).
+  { split; [| replace (PI / 2) with (90 * PI / 180) by field];
+      unfold Rdiv; apply Rmult_lt_compat_r || idtac; nra. }
+  rewrite <- (atan_tan _ Hy) at 1; apply atan_le; exact Ht.
+Qed.
+
+Lemma within_of lo hi tl tu x :
+  bounds_ok lo hi tl tu = true -> atan (Q2R tl) <= x <= PI - atan (Q2R tu) ->
+  within (Q2R lo) (Q2R hi) x.
+Proof.
+  unfold bounds_ok; rewrite !andb_true_iff.
+  intros [[[[[[[L0 L90] H90] H180] T0] U0] Tl] Tu] [Hx1 Hx2].
+  pose proof (angle_of_tan _ _ L0 L90 Tl) as A.
+  assert (B : Q2R (180 - hi) * PI / 180 <= atan (Q2R tu)).
+  { apply angle_of_tan; [| | exact Tu]; unfold qlt in *; rewrite negb_true_iff in *;
+      apply Bool.not_true_iff_false; rewrite Qle_bool_iff;
+      apply Bool.not_true_iff_false in H90, H180; rewrite Qle_bool_iff in H90, H180;
+      intro; [apply H180 | apply H90]; lra || (unfold Qle in *; simpl in *; lia). }
+  rewrite Q2R_minus in B; replace (Q2R 180) with 180 in B by (unfold Q2R; simpl; field).
+  pose proof PI_RGT_0; unfold within, degrees; split.
+  - apply (Rmult_le_reg_r (PI / 180)); [lra |].
+    replace (x * 180 / PI * (PI / 180)) with x by (field; lra).
+    replace (Q2R lo * (PI / 180)) with (Q2R lo * PI / 180) by (unfold Rdiv; ring); lra.
+  - apply (Rmult_le_reg_r (PI / 180)); [lra |].
+    replace (x * 180 / PI * (PI / 180)) with x by (field; lra).
+    assert (E : (180 - Q2R hi) * PI / 180 = PI - Q2R hi * (PI / 180)) by field.
+    lra.
+Qed.
+
+Ltac in_conds := unfold conds; simpl; repeat (first [left; reflexivity | right]).
+
+Lemma tet_within_of sg lo hi tl tu Y0 Y1 Y2 Y3 :
+  bounds_ok lo hi tl tu = true ->
+  (forall c, In c conds -> holds sg tl tu (Y0, Y1, Y2, Y3) c) ->
+  tet_within sg (Q2R lo) (Q2R hi) Y0 Y1 Y2 Y3.
+Proof.
+  intros B H.
+  assert (Htl : 0 < Q2R tl /\ 0 < Q2R tu).
+  { unfold bounds_ok in B; rewrite !andb_true_iff in B.
+    destruct B as [[[[[[[_ _] _] _] T0] U0] _] _].
+    apply qlt_true in T0; apply qlt_true in U0.
+    replace (Q2R 0) with 0 in T0, U0 by (unfold Q2R; simpl; field); lra. }
+  destruct Htl as [Htl Htu].
+  assert (HT := H CT ltac:(in_conds)); simpl in HT; unfold Tv in HT; simpl in HT.
+  set (T := orientation Y0 Y1 Y2 Y3) in *.
+  assert (T0 : T <> 0) by (intro E; rewrite E in HT; lra).
+  assert (Edge : forall e, In (CLo e) conds -> In (CUp e) conds ->
+    let '(i, j, k, l) := edge e in
+    let Y := (Y0, Y1, Y2, Y3) in
+    dot (vsub (pick Y j) (pick Y i)) (cross (vsub (pick Y k) (pick Y i)) (vsub (pick Y l) (pick Y i))) *
+    dot (vsub (pick Y j) (pick Y i)) (cross (vsub (pick Y k) (pick Y i)) (vsub (pick Y l) (pick Y i))) = T * T ->
+    within (Q2R lo) (Q2R hi) (dihedral (pick Y i) (pick Y j) (pick Y k) (pick Y l))).
+  { intros e Hlo Hup; pose proof (H _ Hlo) as L; pose proof (H _ Hup) as U; simpl in L, U.
+    destruct (edge e) as [[[i j] k] l]; intros Y HL.
+    apply (within_of lo hi tl tu _ B); split.
+    - apply (dihedral_lo _ _ _ _ T); auto.
+    - apply (dihedral_up _ _ _ _ T); auto. }
+  unfold tet_within; split; [exact HT |].
+  pose proof (Edge 0%nat) as E0; pose proof (Edge 1%nat) as E1; pose proof (Edge 2%nat) as E2;
+    pose proof (Edge 3%nat) as E3; pose proof (Edge 4%nat) as E4; pose proof (Edge 5%nat) as E5.
+  simpl in E0, E1, E2, E3, E4, E5.
+  split; [| split; [| split; [| split; [| split]]]];
+    [apply E0 | apply E1 | apply E2 | apply E3 | apply E4 | apply E5];
+    try in_conds; unfold T, orientation, dot, cross, vsub; destruct Y0, Y1, Y2, Y3;
+    simpl; ring.
+Qed.
+
+(** ** A certificate *)
+
+Definition check_cert (frac : zpt -> zpt -> Q) (lo hi tl tu : Q) (fams : list family) : bool :=
+  bounds_ok lo hi tl tu && forallb (check_family frac tl tu) fams.
+
+Theorem check_cert_sound frac lo hi tl tu fams :
+  check_cert frac lo hi tl tu fams = true ->
+  forall f, In f fams -> family_holds frac (Q2R lo) (Q2R hi) f.
+Proof.
+  unfold check_cert; rewrite andb_true_iff, forallb_forall; intros [B Hf] f Hin.
+  intros X0 X1 X2 X3 P0 P1 P2 P3.
+  apply (tet_within_of _ _ _ tl tu _ _ _ _ B).
+  apply (check_family_holds frac tl tu f); auto.
+Qed.
