@@ -26,9 +26,9 @@ Definition edge (e : nat) : nat * nat * nat * nat :=
 Definition conds : list cond :=
   [CT; CLo 0; CLo 1; CLo 2; CLo 3; CLo 4; CLo 5; CUp 0; CUp 1; CUp 2; CUp 3; CUp 4; CUp 5]%nat.
 
-Definition qform (t : Q) (T E D : pol) : pol :=
-  psub (pmul (pc (Zpos (Qden t) * Zpos (Qden t))) (pmul (pmul T T) E))
-       (pmul (pc (Qnum t * Qnum t)) (pmul D D)).
+Definition qform2 (t : Q) (P DD : pol) : pol :=
+  psub (pmul (pc (Zpos (Qden t) * Zpos (Qden t))) P) (pmul (pc (Qnum t * Qnum t)) DD).
+Definition qform (t : Q) (T E D : pol) : pol := qform2 t (pmul (pmul T T) E) (pmul D D).
 
 Definition decide (sg : Z) (tl tu : Q) (E : four (zpt * zpt)) (c : cond) : bool :=
   let h := forms E in
@@ -42,6 +42,52 @@ Definition decide (sg : Z) (tl tu : Q) (E : four (zpt * zpt)) (c : cond) : bool 
       let D := dotP (nform h i j k) (nform h i j l) in
       pnonneg D || pnonneg (qform tu T (dotP (eform h i j) (eform h i j)) D)
   end.
+
+(** The same decisions, all thirteen at once, each product computed once and only
+    when needed ([decide_all_ok]: it implies every [decide]). *)
+Definition edge_ok (tl tu : Q) (h : four (pv * pol)) (T TT : pol) (e : nat) : bool :=
+  let '(i, j, k, l) := edge e in
+  let D := dotP (nform h i j k) (nform h i j l) in
+  if pnonneg (popp D) then
+    if pnonneg D then true
+    else pnonneg (qform2 tu (pmul TT (dotP (eform h i j) (eform h i j))) (pmul D D))
+  else if pnonneg D then
+    pnonneg (qform2 tl (pmul TT (dotP (eform h i j) (eform h i j))) (pmul D D))
+  else
+    let P := pmul TT (dotP (eform h i j) (eform h i j)) in
+    let DD := pmul D D in
+    if pnonneg (qform2 tl P DD) then pnonneg (qform2 tu P DD) else false.
+
+Definition decide_all (sg : Z) (tl tu : Q) (E : four (zpt * zpt)) : bool :=
+  let h := forms E in
+  let T := tform h in
+  if pnonneg (psub (pmul (pc sg) T) (wprod h)) then
+    let TT := pmul T T in
+    forallb (edge_ok tl tu h T TT) [0; 1; 2; 3; 4; 5]%nat
+  else false.
+
+Lemma edge_ok_decide sg tl tu E e :
+  edge_ok tl tu (forms E) (tform (forms E)) (pmul (tform (forms E)) (tform (forms E))) e = true ->
+  decide sg tl tu E (CLo e) = true /\ decide sg tl tu E (CUp e) = true.
+Proof.
+  unfold edge_ok, decide, qform; destruct (edge e) as [[[i j] k] l].
+  destruct (pnonneg (popp _)), (pnonneg (dotP _ _)); simpl; try (intros; split; reflexivity);
+    try (intros H; rewrite H; split; reflexivity).
+  destruct (pnonneg (qform2 tl _ _)); simpl; [intros H; rewrite H; split; reflexivity | discriminate].
+Qed.
+
+Lemma decide_all_ok sg tl tu E :
+  decide_all sg tl tu E = true -> forall c, In c conds -> decide sg tl tu E c = true.
+Proof.
+  unfold decide_all; destruct (pnonneg (psub _ _)) eqn:HT; [| discriminate].
+  intros H c Hc; rewrite forallb_forall in H.
+  simpl in Hc; destruct Hc as [<- | Hc]; [exact HT |].
+  repeat (destruct Hc as [<- | Hc];
+    [apply (edge_ok_decide sg tl tu E); apply H; simpl; tauto |]).
+  all: try (repeat (destruct Hc as [<- | Hc];
+    [apply (edge_ok_decide sg tl tu E); apply H; simpl; tauto |])).
+  all: try (destruct Hc).
+Qed.
 
 Definition Tv (Y : four point) : R := orientation (pick Y 0) (pick Y 1) (pick Y 2) (pick Y 3).
 Definition Dv (Y : four point) (i j k l : nat) : R :=
@@ -84,14 +130,14 @@ Proof.
   - destruct (edge e) as [[[i j] k] m].
     apply orb_true_iff in Hd; destruct Hd as [Hd | Hd]; apply (pnonneg_ok _ l Hl) in Hd.
     + left; rewrite ev_opp, ev_dotP, !(nform_ev _ _ _ _ _ _ Hev) in Hd; unfold Dv; lra.
-    + right; apply qform_ok; unfold qform in Hd.
+    + right; apply qform_ok; unfold qform, qform2 in Hd.
       rewrite ev_sub, !ev_mul, !ev_c, !ev_dotP, !(nform_ev _ _ _ _ _ _ Hev),
         (eform_ev _ _ _ _ _ Hev), (tform_ev _ _ _ Hev) in Hd.
       unfold Dv, Ev, Tv; exact Hd.
   - destruct (edge e) as [[[i j] k] m].
     apply orb_true_iff in Hd; destruct Hd as [Hd | Hd]; apply (pnonneg_ok _ l Hl) in Hd.
     + left; rewrite ev_dotP, !(nform_ev _ _ _ _ _ _ Hev) in Hd; unfold Dv; lra.
-    + right; apply qform_ok; unfold qform in Hd.
+    + right; apply qform_ok; unfold qform, qform2 in Hd.
       rewrite ev_sub, !ev_mul, !ev_c, !ev_dotP, !(nform_ev _ _ _ _ _ _ Hev),
         (eform_ev _ _ _ _ _ Hev), (tform_ev _ _ _ Hev) in Hd.
       unfold Dv, Ev, Tv; exact Hd.
@@ -280,7 +326,7 @@ Definition check_family (frac : zpt -> zpt -> Q) (tl tu : Q) (f : family) : bool
   let S := scale_of Q4 in
   frac_ok frac (d0 f) && frac_ok frac (d1 f) && frac_ok frac (d2 f) && frac_ok frac (d3 f) &&
   (0 <? S)%Z && divides_all S Q4 &&
-  forallb (decide (sign f) tl tu (int_ends S Q4)) conds.
+  decide_all (sign f) tl tu (int_ends S Q4).
 
 Lemma check_family_holds frac tl tu f X0 X1 X2 X3 :
   check_family frac tl tu f = true ->
@@ -288,15 +334,16 @@ Lemma check_family_holds frac tl tu f X0 X1 X2 X3 :
   position frac (d2 f) X2 -> position frac (d3 f) X3 ->
   forall c, In c conds -> holds (sign f) tl tu (X0, X1, X2, X3) c.
 Proof.
-  unfold check_family; rewrite !andb_true_iff, Z.ltb_lt, forallb_forall.
+  unfold check_family; rewrite !andb_true_iff, Z.ltb_lt.
   intros [[[[[[F0 F1] F2] F3] HS] Hdiv] Hall] P0 P1 P2 P3 c Hc.
+  pose proof (decide_all_ok _ _ _ _ Hall) as Hall'.
   destruct (seg_position _ _ _ F0 P0) as [u0 [U0 E0]].
   destruct (seg_position _ _ _ F1 P1) as [u1 [U1 E1]].
   destruct (seg_position _ _ _ F2 P2) as [u2 [U2 E2]].
   destruct (seg_position _ _ _ F3 P3) as [u3 [U3 E3]].
   set (v := (u0, u1, u2, u3)).
   assert (Hv : unit4 v) by (intros [| [| [| n]]]; simpl; assumption).
-  pose proof (decide_sound _ _ _ _ _ _ Hv (Hall c Hc)) as H.
+  pose proof (decide_sound _ _ _ _ _ _ Hv (Hall' c Hc)) as H.
   rewrite int_points in H by exact Hdiv.
   apply holds_scale in H; [| apply IZR_lt; exact HS].
   replace (X0, X1, X2, X3) with (real_points (fam_segs frac f) v)
