@@ -10,7 +10,7 @@
 
 From Coq Require Import Reals QArith Qreals ZArith List Lra Psatz Bool.
 From GradedMesh Require Import Tangent.
-From GradedMesh3 Require Import Spec3 Poly3 Geom3 Forms3.
+From GradedMesh3 Require Import Spec3 Poly3 Geom3 Forms3 Tangent3.
 Import ListNotations.
 Open Scope R_scope.
 
@@ -355,16 +355,16 @@ Qed.
 
 Definition bounds_ok (lo hi tl tu : Q) : bool :=
   qlt 0 lo && qlt lo 90 && qlt 90 hi && qlt hi 180 && qlt 0 tl && qlt 0 tu &&
-  tan_check lo tl && tan_check (180 - hi) tu.
+  tan_check3 lo tl && tan_check3 (180 - hi) tu.
 
 Lemma Q2R_lit (n : Z) : Q2R (inject_Z n) = IZR n.
 Proof. apply Q2R_inject. Qed.
 
 Lemma angle_of_tan th t :
-  qlt 0 th = true -> qlt th 90 = true -> tan_check th t = true ->
+  qlt 0 th = true -> qlt th 90 = true -> tan_check3 th t = true ->
   Q2R th * PI / 180 <= atan (Q2R t).
 Proof.
-  intros H0 H90 Ht; apply qlt_true in H0; apply qlt_true in H90; apply tan_check_sound in Ht.
+  intros H0 H90 Ht; apply qlt_true in H0; apply qlt_true in H90; apply tan_check3_sound in Ht.
   replace (Q2R 0) with 0 in H0 by (unfold Q2R; simpl; field).
   replace (Q2R 90) with 90 in H90 by (unfold Q2R; simpl; field).
   pose proof PI_RGT_0.
@@ -448,4 +448,87 @@ Proof.
   intros X0 X1 X2 X3 P0 P1 P2 P3.
   apply (tet_within_of _ _ _ tl tu _ _ _ _ B).
   apply (check_family_holds frac tl tu f); auto.
+Qed.
+
+(** ** Similar images, and the theorem with completeness as its premise *)
+
+Lemma similar_vsub c s Y0 Y1 X0 X1 :
+  similar_image c s Y0 X0 -> similar_image c s Y1 X1 -> vsub X1 X0 = spt s (vsub Y1 Y0).
+Proof. unfold similar_image; intros -> ->; unfold vsub, spt; simpl; f_equal; ring. Qed.
+
+Lemma cross_spt s a b : cross (spt s a) (spt s b) = spt (s * s) (cross a b).
+Proof. unfold cross, spt; simpl; f_equal; ring. Qed.
+
+Lemma dot_spt s a b : dot (spt s a) (spt s b) = s * s * dot a b.
+Proof. unfold dot, spt; simpl; ring. Qed.
+
+Lemma norm_spt s a : 0 <= s -> norm (spt s a) = s * norm a.
+Proof.
+  intros Hs; unfold norm; rewrite dot_spt, sqrt_mult_alt by (apply Rmult_le_pos; assumption).
+  rewrite sqrt_square by assumption; reflexivity.
+Qed.
+
+Lemma dihedral_similar c s Yi Yj Yk Yl Xi Xj Xk Xl : 0 < s ->
+  similar_image c s Yi Xi -> similar_image c s Yj Xj -> similar_image c s Yk Xk ->
+  similar_image c s Yl Xl -> dihedral Xi Xj Xk Xl = dihedral Yi Yj Yk Yl.
+Proof.
+  intros Hs Hi Hj Hk Hl; unfold dihedral.
+  rewrite (similar_vsub _ _ _ _ _ _ Hi Hj), (similar_vsub _ _ _ _ _ _ Hi Hk),
+    (similar_vsub _ _ _ _ _ _ Hi Hl), !cross_spt, dot_spt, !norm_spt by nra.
+  f_equal.
+  set (D := dot _ _); set (n1 := norm _); set (n2 := norm _).
+  destruct (Req_dec (n1 * n2) 0) as [Z | Z].
+  - replace (s * s * n1 * (s * s * n2)) with ((s * s) * (s * s) * (n1 * n2)) by ring.
+    rewrite Z, Rmult_0_r; unfold Rdiv; rewrite Rinv_0; ring.
+  - assert (n1 <> 0) by (intro E; apply Z; rewrite E; ring).
+    assert (n2 <> 0) by (intro E; apply Z; rewrite E; ring).
+    assert (s <> 0) by lra.
+    field; repeat split; assumption.
+Qed.
+
+Lemma tet_within_similar sg lo hi c s Y0 Y1 Y2 Y3 X0 X1 X2 X3 : 0 < s ->
+  similar_image c s Y0 X0 -> similar_image c s Y1 X1 -> similar_image c s Y2 X2 ->
+  similar_image c s Y3 X3 ->
+  tet_within sg lo hi Y0 Y1 Y2 Y3 -> tet_within sg lo hi X0 X1 X2 X3.
+Proof.
+  intros Hs H0 H1 H2 H3 [HT HD].
+  assert (E : orientation X0 X1 X2 X3 = s ^ 3 * orientation Y0 Y1 Y2 Y3).
+  { unfold orientation; rewrite (similar_vsub _ _ _ _ _ _ H0 H1), (similar_vsub _ _ _ _ _ _ H0 H2),
+      (similar_vsub _ _ _ _ _ _ H0 H3); unfold dot, cross, spt; simpl; ring. }
+  split; [rewrite E; assert (0 < s ^ 3) by (apply pow_lt; lra); nra |].
+  rewrite (dihedral_similar c s Y0 Y1 Y2 Y3 X0 X1 X2 X3),
+    (dihedral_similar c s Y0 Y2 Y1 Y3 X0 X2 X1 X3),
+    (dihedral_similar c s Y0 Y3 Y1 Y2 X0 X3 X1 X2),
+    (dihedral_similar c s Y1 Y2 Y0 Y3 X1 X2 X0 X3),
+    (dihedral_similar c s Y1 Y3 Y0 Y2 X1 X3 X0 X2),
+    (dihedral_similar c s Y2 Y3 Y0 Y1 X2 X3 X0 X1) by assumption.
+  exact HD.
+Qed.
+
+(** Every tetrahedron of [Out] is in the bounds, when the families hold and the list is
+    complete for [Out] (the premise, established by the Python checkers). *)
+Theorem complete_within frac lo hi fams (Out : point -> point -> point -> point -> Prop) :
+  (forall f, In f fams -> family_holds frac lo hi f) -> complete frac fams Out ->
+  forall X0 X1 X2 X3, Out X0 X1 X2 X3 ->
+  exists f, In f fams /\ tet_within (sign f) lo hi X0 X1 X2 X3.
+Proof.
+  intros Hf Hc X0 X1 X2 X3 HO.
+  destruct (Hc _ _ _ _ HO) as [f [c [s [Y0 [Y1 [Y2 [Y3 [Hin [Hs [P0 [P1 [P2 [P3 [S0 [S1 [S2 S3]]]]]]]]]]]]]]]].
+  exists f; split; [exact Hin |].
+  apply (tet_within_similar _ _ _ c s Y0 Y1 Y2 Y3); try assumption.
+  apply (Hf f Hin); assumption.
+Qed.
+
+(** The statement of a certificate's theorem. *)
+Definition cert_statement (frac : zpt -> zpt -> Q) (lo hi : Q) (fams : list family) : Prop :=
+  (forall f, In f fams -> family_holds frac (Q2R lo) (Q2R hi) f) /\
+  forall Out : point -> point -> point -> point -> Prop, complete frac fams Out ->
+    forall X0 X1 X2 X3, Out X0 X1 X2 X3 ->
+    exists f, In f fams /\ tet_within (sign f) (Q2R lo) (Q2R hi) X0 X1 X2 X3.
+
+Theorem check_cert_statement frac lo hi tl tu fams :
+  check_cert frac lo hi tl tu fams = true -> cert_statement frac lo hi fams.
+Proof.
+  intros H; pose proof (check_cert_sound _ _ _ _ _ _ H) as F; split; [exact F |].
+  intros Out Hc; apply (complete_within frac _ _ fams Out F Hc).
 Qed.

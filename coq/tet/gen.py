@@ -194,9 +194,8 @@ def translate(cert: dict, name: str, digest: str, limit: int | None = None) -> s
     out += ["", "Definition fams : list family := " + " ++ ".join(parts) + ".", "",
             "Lemma checked : check_cert frac lo hi tl tu fams = true.",
             "Proof. vm_compute. reflexivity. Qed.", "",
-            f"Theorem {name} : forall f, In f fams -> "
-            "family_holds frac (Q2R lo) (Q2R hi) f.",
-            "Proof. exact (check_cert_sound frac lo hi tl tu fams checked). Qed.", "",
+            f"Theorem {name} : cert_statement frac lo hi fams.",
+            "Proof. exact (check_cert_statement frac lo hi tl tu fams checked). Qed.", "",
             f"Print Assumptions {name}.", ""]
     return "\n".join(out)
 
