@@ -353,18 +353,27 @@ Qed.
 
 (** ** From the thirteen conditions to the angles in degrees *)
 
+(** [Tangent.tan_check] (20 digits, fast) first, else [Tangent3.tan_check3]. *)
+Definition tan_ok (th t : Q) : bool := if tan_check th t then true else tan_check3 th t.
+
+Lemma tan_ok_sound th t : tan_ok th t = true -> tan (Q2R th * PI / 180) <= Q2R t.
+Proof.
+  unfold tan_ok; destruct (tan_check th t) eqn:E;
+    [intros _; apply tan_check_sound, E | apply tan_check3_sound].
+Qed.
+
 Definition bounds_ok (lo hi tl tu : Q) : bool :=
   qlt 0 lo && qlt lo 90 && qlt 90 hi && qlt hi 180 && qlt 0 tl && qlt 0 tu &&
-  tan_check3 lo tl && tan_check3 (180 - hi) tu.
+  tan_ok lo tl && tan_ok (180 - hi) tu.
 
 Lemma Q2R_lit (n : Z) : Q2R (inject_Z n) = IZR n.
 Proof. apply Q2R_inject. Qed.
 
 Lemma angle_of_tan th t :
-  qlt 0 th = true -> qlt th 90 = true -> tan_check3 th t = true ->
+  qlt 0 th = true -> qlt th 90 = true -> tan_ok th t = true ->
   Q2R th * PI / 180 <= atan (Q2R t).
 Proof.
-  intros H0 H90 Ht; apply qlt_true in H0; apply qlt_true in H90; apply tan_check3_sound in Ht.
+  intros H0 H90 Ht; apply qlt_true in H0; apply qlt_true in H90; apply tan_ok_sound in Ht.
   replace (Q2R 0) with 0 in H0 by (unfold Q2R; simpl; field).
   replace (Q2R 90) with 90 in H90 by (unfold Q2R; simpl; field).
   pose proof PI_RGT_0.

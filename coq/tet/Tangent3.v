@@ -1,9 +1,9 @@
 (** * [tan theta <= t] to about 45 digits (the uniform 3D certificates state [t_low],
     [t_up] within about 1e-34 of the tangents).
 
-    The argument of [Tangent.tan_check_n_sound] with a finer [PI] bound ([pi_hi3], 51
-    decimals, from Machin's formula with 2 * 60 terms), [x] rounded up to a multiple of
-    [2^-256], and [taylor3_n] Taylor terms. *)
+    The argument of [Tangent.tan_check_n_sound] with a finer [PI] bound ([pi_hi3], 41
+    decimals, from Machin's formula with 2 * 24 terms), [x] rounded up to a multiple of
+    [2^-160], and [taylor3_n] Taylor terms. *)
 
 From Coq Require Import Reals QArith Qreals ZArith Lra Psatz Bool.
 From Coq Require Import Reals.Machin.
@@ -11,24 +11,23 @@ From GradedMesh Require Import Tangent.
 Open Scope R_scope.
 
 Definition pi_hi3 : Q :=
-  3141592653589793238462643383279502884197169399375106 #
-  1000000000000000000000000000000000000000000000000000.
+  314159265358979323846264338327950288419717 # 100000000000000000000000000000000000000000.
 
 Lemma PI_le_pi_hi3 : PI <= Q2R pi_hi3.
 Proof.
-  destruct (PI_2_3_7_ineq 60) as [_ H].
+  destruct (PI_2_3_7_ineq 24) as [_ H].
   rewrite <- (qsum_R qmachin _ _ qmachin_R) in H.
-  assert (E : (4 * qsum qmachin (2 * 60) <= pi_hi3)%Q)
+  assert (E : (4 * qsum qmachin (2 * 24) <= pi_hi3)%Q)
     by (apply Qle_bool_iff; vm_compute; reflexivity).
   apply Qle_Rle in E; rewrite Q2R_mult in E.
   replace (Q2R 4) with 4 in E by (unfold Q2R; simpl; field).
   lra.
 Qed.
 
-Definition taylor3_n : nat := 8.
+Definition taylor3_n : nat := 6.
 
 Definition round_up3 (x : Q) : Q :=
-  Qmake ((Qnum x * Zpos (2 ^ 256) + Zpos (Qden x) - 1) / Zpos (Qden x))%Z (2 ^ 256).
+  Qmake ((Qnum x * Zpos (2 ^ 160) + Zpos (Qden x) - 1) / Zpos (Qden x))%Z (2 ^ 160).
 
 Definition tan_check3 (theta t : Q) : bool :=
   let x := round_up3 (theta * pi_hi3 / 180) in
