@@ -351,6 +351,302 @@ Proof.
   exact H.
 Qed.
 
+(** ** Subdivided conditions: the certificate's leaves, as a bisection tree
+
+    A condition's leaves (dyadic boxes [[j / 2^k, (j + 1) / 2^k]] per moving vertex) are
+    hints: [chk] starts from the whole box; a box that is a listed leaf is decided, any
+    other is bisected (its widest moving axis, lowest index first) when a listed leaf lies
+    inside it, else the condition fails.  So the decided leaves cover the whole box by
+    construction ([chk_sound]), whatever the list holds. *)
+
+Definition dyad := (nat * Z)%type.
+Fixpoint pow2 (k : nat) : positive := match k with O => 1%positive | S k => xO (pow2 k) end.
+Definition dlo (d : dyad) : Q := Qmake (snd d) (pow2 (fst d)).
+Definition dhi (d : dyad) : Q := Qmake (snd d + 1) (pow2 (fst d)).
+
+Definition moving (d : vdesc) : bool := match d with Fix _ => false | _ => true end.
+Definition moves (f : family) : four bool := (moving (d0 f), moving (d1 f), moving (d2 f), moving (d3 f)).
+
+Definition dyad_eqb (a b : dyad) : bool := (Nat.eqb (fst a) (fst b) && Z.eqb (snd a) (snd b))%bool.
+Definition box_eqb (a b : four dyad) : bool :=
+  dyad_eqb (pick a 0) (pick b 0) && dyad_eqb (pick a 1) (pick b 1) &&
+  dyad_eqb (pick a 2) (pick b 2) && dyad_eqb (pick a 3) (pick b 3).
+(** [a] lies in [b]. *)
+Definition dyad_in (a b : dyad) : bool :=
+  (Nat.leb (fst b) (fst a) && Z.eqb (Z.shiftr (snd a) (Z.of_nat (fst a - fst b))) (snd b))%bool.
+Definition box_in (a b : four dyad) : bool :=
+  dyad_in (pick a 0) (pick b 0) && dyad_in (pick a 1) (pick b 1) &&
+  dyad_in (pick a 2) (pick b 2) && dyad_in (pick a 3) (pick b 3).
+
+Definition set4 {A : Type} (h : four A) (n : nat) (x : A) : four A :=
+  match h with
+  | (a, b, c, d) => match n with
+                    | O => (x, b, c, d) | 1 => (a, x, c, d) | 2 => (a, b, x, d) | _ => (a, b, c, x)
+                    end
+  end%nat.
+
+(** The axis to bisect: the moving vertex of least [k], lowest index first. *)
+Definition widest (mv : four bool) (b : four dyad) : option nat :=
+  fold_left (fun acc n =>
+    if pick mv n then
+      match acc with
+      | None => Some n
+      | Some m => if Nat.ltb (fst (pick b n)) (fst (pick b m)) then Some n else Some m
+      end
+    else acc) [0; 1; 2; 3]%nat None.
+
+Definition halves (b : four dyad) (n : nat) : four dyad * four dyad :=
+  let (k, j) := pick b n in (set4 b n (S k, 2 * j)%Z, set4 b n (S k, 2 * j + 1)%Z).
+
+Definition sub_seg (e : qpt * qpt) (d : dyad) : qpt * qpt :=
+  (qlerp (fst e) (snd e) (dlo d), qlerp (fst e) (snd e) (dhi d)).
+Definition box_segs (Q4 : four (qpt * qpt)) (b : four dyad) : four (qpt * qpt) :=
+  match Q4 with
+  | (e0, e1, e2, e3) =>
+      (sub_seg e0 (pick b 0), sub_seg e1 (pick b 1), sub_seg e2 (pick b 2), sub_seg e3 (pick b 3))
+  end.
+
+(** [decide] with its disjunctions evaluated lazily (the same function). *)
+Definition decide_lazy (sg : Z) (tl tu : Q) (E : four (zpt * zpt)) (c : cond) : bool :=
+  let h := forms E in
+  let T := tform h in
+  match c with
+  | CT => pnonneg (psub (pmul (pc sg) T) (wprod h))
+  | CLo e => let '(i, j, k, l) := edge e in
+      let D := dotP (nform h i j k) (nform h i j l) in
+      if pnonneg (popp D) then true else pnonneg (qform tl T (dotP (eform h i j) (eform h i j)) D)
+  | CUp e => let '(i, j, k, l) := edge e in
+      let D := dotP (nform h i j k) (nform h i j l) in
+      if pnonneg D then true else pnonneg (qform tu T (dotP (eform h i j) (eform h i j)) D)
+  end.
+
+Lemma decide_lazy_eq sg tl tu E c : decide_lazy sg tl tu E c = decide sg tl tu E c.
+Proof. destruct c; [reflexivity | |]; unfold decide_lazy, decide; destruct (edge _) as [[[? ?] ?] ?]; reflexivity. Qed.
+
+Definition decide_box (sg : Z) (tl tu : Q) (Q4 : four (qpt * qpt)) (c : cond) (b : four dyad) : bool :=
+  let Q' := box_segs Q4 b in
+  let S := scale_of Q' in
+  if (0 <? S)%Z then if divides_all S Q' then decide_lazy sg tl tu (int_ends S Q') c else false
+  else false.
+
+Fixpoint chk (fuel : nat) (mv : four bool) (hints : list (four dyad)) (sg : Z) (tl tu : Q)
+    (Q4 : four (qpt * qpt)) (c : cond) (b : four dyad) : bool :=
+  if existsb (box_eqb b) hints then decide_box sg tl tu Q4 c b
+  else match fuel with
+       | O => false
+       | S f =>
+           if existsb (fun h => box_in h b) hints then
+             match widest mv b with
+             | None => false
+             | Some n => let (b1, b2) := halves b n in
+                         (chk f mv hints sg tl tu Q4 c b1 && chk f mv hints sg tl tu Q4 c b2)%bool
+             end
+           else false
+       end.
+
+Definition in_dyad (d : dyad) (u : R) : Prop := Q2R (dlo d) <= u <= Q2R (dhi d).
+Definition in_box (mv : four bool) (b : four dyad) (u : four R) : Prop :=
+  forall n, (pick mv n = true -> in_dyad (pick b n) (pick u n)) /\ 0 <= pick u n <= 1.
+
+Lemma pow2_R k : IZR (Zpos (pow2 (S k))) = 2 * IZR (Zpos (pow2 k)).
+Proof. simpl; rewrite Pos2Z.inj_xO, mult_IZR; reflexivity. Qed.
+
+Lemma pow2_pos k : 0 < IZR (Zpos (pow2 k)).
+Proof. apply IZR_lt; reflexivity. Qed.
+
+Lemma dyad_R d : Q2R (dlo d) = IZR (snd d) / IZR (Zpos (pow2 (fst d))) /\
+                 Q2R (dhi d) = (IZR (snd d) + 1) / IZR (Zpos (pow2 (fst d))).
+Proof. unfold dlo, dhi, Q2R; simpl; rewrite plus_IZR; split; reflexivity. Qed.
+
+Lemma dlo_lt_dhi d : Q2R (dlo d) < Q2R (dhi d).
+Proof.
+  destruct (dyad_R d) as [-> ->]; pose proof (pow2_pos (fst d)).
+  unfold Rdiv; apply Rmult_lt_compat_r; [apply Rinv_0_lt_compat |]; lra.
+Qed.
+
+Lemma halves_cover d u : in_dyad d u ->
+  in_dyad (S (fst d), 2 * snd d)%Z u \/ in_dyad (S (fst d), 2 * snd d + 1)%Z u.
+Proof.
+  destruct d as [k j]; unfold in_dyad, dlo, dhi, Q2R; cbn [fst snd Qnum Qden].
+  rewrite pow2_R, ?plus_IZR, ?mult_IZR.
+  pose proof (pow2_pos k); set (p := IZR (Zpos (pow2 k))) in *.
+  intros [A B].
+  destruct (Rle_dec u ((2 * IZR j + 1) * / (2 * p))) as [C | C]; [left | right]; split.
+  - replace (2 * IZR j * / (2 * p)) with (IZR j * / p) by (field; lra); lra.
+  - lra.
+  - lra.
+  - replace ((2 * IZR j + 1 + 1) * / (2 * p)) with ((IZR j + 1) * / p) by (field; lra); lra.
+Qed.
+
+Definition idx (n : nat) : nat := match n with O => 0 | 1 => 1 | 2 => 2 | _ => 3 end%nat.
+
+Lemma pick_set4 {A : Type} (h : four A) n m x :
+  pick (set4 h n x) m = if Nat.eqb (idx n) (idx m) then x else pick h m.
+Proof.
+  destruct h as [[[a b] c] d]; destruct n as [| [| [| n]]]; destruct m as [| [| [| m]]];
+    reflexivity.
+Qed.
+
+Lemma halves_in mv b n u : in_box mv b u ->
+  in_box mv (fst (halves b n)) u \/ in_box mv (snd (halves b n)) u.
+Proof.
+  intros H; unfold halves; destruct (pick b n) as [k j] eqn:E; simpl.
+  destruct (H n) as [Hn Hu].
+  destruct (pick mv n) eqn:M.
+  - destruct (halves_cover (k, j) (pick u n)) as [C | C]; [rewrite <- E; apply Hn; reflexivity | left | right];
+      intros m; rewrite pick_set4; destruct (H m) as [Hm Hum];
+      destruct (Nat.eqb (idx n) (idx m)) eqn:Q; split; auto;
+      intros _; apply Nat.eqb_eq in Q;
+      (assert (Ep : pick u m = pick u n) by
+        (destruct u as [[[? ?] ?] ?]; destruct n as [| [| [| ?]]]; destruct m as [| [| [| ?]]];
+         simpl in Q; try lia; reflexivity)); rewrite Ep; exact C.
+  - left; intros m; rewrite pick_set4; destruct (H m) as [Hm Hum]; split; auto.
+    destruct (Nat.eqb (idx n) (idx m)) eqn:Q; auto.
+    intros Mm; apply Nat.eqb_eq in Q; exfalso.
+    assert (pick mv m = pick mv n) by
+      (destruct mv as [[[? ?] ?] ?]; destruct n as [| [| [| ?]]]; destruct m as [| [| [| ?]]];
+       simpl in Q; try lia; reflexivity).
+    congruence.
+Qed.
+
+Definition seg_fixed (mv : four bool) (Q4 : four (qpt * qpt)) : Prop :=
+  forall n, pick mv n = false -> qR (fst (pick Q4 n)) = qR (snd (pick Q4 n)).
+
+Lemma sub_seg_point e d u : in_dyad d u ->
+  lerp (qR (fst e)) (qR (snd e)) u =
+  lerp (qR (fst (sub_seg e d))) (qR (snd (sub_seg e d))) ((u - Q2R (dlo d)) / (Q2R (dhi d) - Q2R (dlo d))).
+Proof.
+  intros _; pose proof (dlo_lt_dhi d); unfold sub_seg; simpl; rewrite !qlerp_R.
+  destruct (qR (fst e)), (qR (snd e)); unfold lerp; simpl; f_equal; field; lra.
+Qed.
+
+Lemma sub_seg_fixed e d v : qR (fst e) = qR (snd e) ->
+  lerp (qR (fst e)) (qR (snd e)) v = lerp (qR (fst (sub_seg e d))) (qR (snd (sub_seg e d))) 0.
+Proof.
+  intros E; unfold sub_seg; simpl; rewrite !qlerp_R, <- E.
+  destruct (qR (fst e)); unfold lerp; simpl; f_equal; ring.
+Qed.
+
+Lemma unit_of_dyad d u : in_dyad d u ->
+  0 <= (u - Q2R (dlo d)) / (Q2R (dhi d) - Q2R (dlo d)) <= 1.
+Proof.
+  unfold in_dyad; intros [A B]; pose proof (dlo_lt_dhi d); split.
+  - apply Rmult_le_pos; [lra | left; apply Rinv_0_lt_compat; lra].
+  - apply (Rmult_le_reg_r (Q2R (dhi d) - Q2R (dlo d))); [lra |].
+    unfold Rdiv; rewrite Rmult_assoc, Rinv_l by lra; lra.
+Qed.
+
+Lemma decide_box_sound sg tl tu mv Q4 c b u :
+  seg_fixed mv Q4 -> in_box mv b u -> decide_box sg tl tu Q4 c b = true ->
+  holds sg tl tu (real_points Q4 u) c.
+Proof.
+  intros Hf Hb; unfold decide_box.
+  destruct (0 <? scale_of (box_segs Q4 b))%Z eqn:HS; [| discriminate].
+  destruct (divides_all _ _) eqn:Hdiv; [| discriminate].
+  rewrite decide_lazy_eq; intros Hd; apply Z.ltb_lt in HS.
+  set (loc n := if pick mv n then (pick u n - Q2R (dlo (pick b n))) /
+                                  (Q2R (dhi (pick b n)) - Q2R (dlo (pick b n))) else 0).
+  set (v := (loc 0%nat, loc 1%nat, loc 2%nat, loc 3%nat)).
+  assert (Hv : unit4 v).
+  { intros n; destruct (Hb n) as [Hn _]; assert (pick v n = loc n) as ->
+      by (destruct n as [| [| [| n]]]; reflexivity).
+    unfold loc; destruct (pick mv n); [apply unit_of_dyad, Hn; reflexivity | lra]. }
+  pose proof (decide_sound _ _ _ _ _ _ Hv Hd) as H.
+  rewrite int_points in H by exact Hdiv.
+  apply holds_scale in H; [| apply IZR_lt; exact HS].
+  replace (real_points Q4 u) with (real_points (box_segs Q4 b) v); [exact H |].
+  assert (P : forall n, lerp (qR (fst (pick Q4 n))) (qR (snd (pick Q4 n))) (pick u n) =
+                        lerp (qR (fst (sub_seg (pick Q4 n) (pick b n))))
+                             (qR (snd (sub_seg (pick Q4 n) (pick b n)))) (loc n)).
+  { intros n; unfold loc; destruct (pick mv n) eqn:M.
+    - apply sub_seg_point; exact (proj1 (Hb n) M).
+    - apply sub_seg_fixed; exact (Hf n M). }
+  destruct Q4 as [[[e0 e1] e2] e3], u as [[[u0 u1] u2] u3].
+  unfold real_points, box_segs, v; simpl pick in P |- *; simpl fst; simpl snd.
+  rewrite (P 0%nat), (P 1%nat), (P 2%nat), (P 3%nat); reflexivity.
+Qed.
+
+Lemma chk_sound fuel mv hints sg tl tu Q4 c : seg_fixed mv Q4 ->
+  forall b u, in_box mv b u -> chk fuel mv hints sg tl tu Q4 c b = true ->
+  holds sg tl tu (real_points Q4 u) c.
+Proof.
+  intros Hf; induction fuel as [| f IH]; intros b u Hb; simpl.
+  - destruct (existsb _ _); [exact (decide_box_sound sg tl tu mv Q4 c b u Hf Hb) | discriminate].
+  - destruct (existsb (box_eqb b) hints); [exact (decide_box_sound sg tl tu mv Q4 c b u Hf Hb) |].
+    destruct (existsb _ hints); [| discriminate].
+    destruct (widest mv b) as [n |]; [| discriminate].
+    pose proof (halves_in mv b n u Hb) as Hh; destruct (halves b n) as [b1 b2]; simpl in Hh.
+    rewrite andb_true_iff; intros [H1 H2].
+    destruct Hh as [Hh | Hh]; [exact (IH _ _ Hh H1) | exact (IH _ _ Hh H2)].
+Qed.
+
+(** A family with leaves: [hints] gives, per condition listed, its leaves over the moving
+    vertices (in their order); a condition not listed is decided on the whole box. *)
+Definition expand (mv : four bool) (h : list dyad) : option (four dyad) :=
+  let step (acc : option (list dyad * list dyad)) (n : nat) :=
+    match acc with
+    | None => None
+    | Some (out, rest) =>
+        if pick mv n then match rest with [] => None | d :: r => Some (out ++ [d], r) end
+        else Some (out ++ [(0%nat, 0%Z)], rest)
+    end in
+  match fold_left step [0; 1; 2; 3]%nat (Some ([], h)) with
+  | Some ([a; b; c; d], []) => Some (a, b, c, d)
+  | _ => None
+  end.
+
+Definition whole : four dyad := ((0%nat, 0%Z), (0%nat, 0%Z), (0%nat, 0%Z), (0%nat, 0%Z)).
+
+Definition cond_eqb (a b : cond) : bool :=
+  match a, b with
+  | CT, CT => true | CLo e, CLo e' => Nat.eqb e e' | CUp e, CUp e' => Nat.eqb e e' | _, _ => false
+  end.
+
+Definition hints_of (mv : four bool) (hs : list (cond * list (list dyad))) (c : cond) : list (four dyad) :=
+  match find (fun p => cond_eqb (fst p) c) hs with
+  | None => [whole]
+  | Some (_, leaves) => fold_right (fun h acc => match expand mv h with Some b => b :: acc | None => acc end) [] leaves
+  end.
+
+Definition check_family_leaves (frac : zpt -> zpt -> Q) (tl tu : Q) (f : family)
+    (hs : list (cond * list (list dyad))) : bool :=
+  let Q4 := fam_segs frac f in
+  let mv := moves f in
+  frac_ok frac (d0 f) && frac_ok frac (d1 f) && frac_ok frac (d2 f) && frac_ok frac (d3 f) &&
+  forallb (fun c => chk 200 mv (hints_of mv hs c) (sign f) tl tu Q4 c whole) conds.
+
+Lemma fam_segs_fixed frac f : seg_fixed (moves f) (fam_segs frac f).
+Proof.
+  intros n; destruct f as [sg a b c d]; unfold moves, fam_segs;
+    destruct n as [| [| [| n]]]; simpl; [destruct a | destruct b | destruct c | destruct d];
+    simpl; try discriminate; reflexivity.
+Qed.
+
+Lemma check_family_leaves_holds frac tl tu f hs X0 X1 X2 X3 :
+  check_family_leaves frac tl tu f hs = true ->
+  position frac (d0 f) X0 -> position frac (d1 f) X1 ->
+  position frac (d2 f) X2 -> position frac (d3 f) X3 ->
+  forall c, In c conds -> holds (sign f) tl tu (X0, X1, X2, X3) c.
+Proof.
+  unfold check_family_leaves; rewrite !andb_true_iff, forallb_forall.
+  intros [[[[F0 F1] F2] F3] Hall] P0 P1 P2 P3 c Hc.
+  destruct (seg_position _ _ _ F0 P0) as [u0 [U0 E0]].
+  destruct (seg_position _ _ _ F1 P1) as [u1 [U1 E1]].
+  destruct (seg_position _ _ _ F2 P2) as [u2 [U2 E2]].
+  destruct (seg_position _ _ _ F3 P3) as [u3 [U3 E3]].
+  set (u := (u0, u1, u2, u3)).
+  assert (Hb : in_box (moves f) whole u).
+  { intros n; assert (Hu : 0 <= pick u n <= 1) by (destruct n as [| [| [| n]]]; simpl; assumption).
+    split; [| exact Hu]; intros _; unfold in_dyad.
+    replace (pick whole n) with (0%nat, 0%Z) by (destruct n as [| [| [| n]]]; reflexivity).
+    unfold dlo, dhi, Q2R; simpl; replace (IZR 0 * / 1) with 0 by (field; lra);
+      replace (IZR 1 * / 1) with 1 by field; exact Hu. }
+  pose proof (chk_sound _ _ _ _ _ _ _ _ (fam_segs_fixed frac f) whole u Hb (Hall c Hc)) as H.
+  replace (X0, X1, X2, X3) with (real_points (fam_segs frac f) u)
+    by (unfold real_points, fam_segs, u; rewrite E0, E1, E2, E3; reflexivity).
+  exact H.
+Qed.
+
 (** ** From the thirteen conditions to the angles in degrees *)
 
 (** [Tangent.tan_check] (20 digits, fast) first, else [Tangent3.tan_check3]. *)
@@ -446,17 +742,31 @@ Qed.
 
 (** ** A certificate *)
 
-Definition check_cert (frac : zpt -> zpt -> Q) (lo hi tl tu : Q) (fams : list family) : bool :=
-  bounds_ok lo hi tl tu && forallb (check_family frac tl tu) fams.
+Definition fdata := (family * list (cond * list (list dyad)))%type.
 
-Theorem check_cert_sound frac lo hi tl tu fams :
-  check_cert frac lo hi tl tu fams = true ->
-  forall f, In f fams -> family_holds frac (Q2R lo) (Q2R hi) f.
+(** A family without leaves is decided at once on its whole box ([check_family]); one
+    with leaves condition by condition ([check_family_leaves]). *)
+Definition check_one (frac : zpt -> zpt -> Q) (tl tu : Q) (d : fdata) : bool :=
+  match snd d with
+  | [] => check_family frac tl tu (fst d)
+  | hs => check_family_leaves frac tl tu (fst d) hs
+  end.
+
+Definition check_cert (frac : zpt -> zpt -> Q) (lo hi tl tu : Q) (data : list fdata) : bool :=
+  bounds_ok lo hi tl tu && forallb (check_one frac tl tu) data.
+
+Theorem check_cert_sound frac lo hi tl tu data :
+  check_cert frac lo hi tl tu data = true ->
+  forall f, In f (map fst data) -> family_holds frac (Q2R lo) (Q2R hi) f.
 Proof.
   unfold check_cert; rewrite andb_true_iff, forallb_forall; intros [B Hf] f Hin.
+  apply in_map_iff in Hin; destruct Hin as [[f' hs] [<- Hin]].
   intros X0 X1 X2 X3 P0 P1 P2 P3.
   apply (tet_within_of _ _ _ tl tu _ _ _ _ B).
-  apply (check_family_holds frac tl tu f); auto.
+  pose proof (Hf _ Hin) as H; unfold check_one in H; simpl in H |- *.
+  destruct hs as [| h hs].
+  - apply (check_family_holds frac tl tu f'); auto.
+  - apply (check_family_leaves_holds frac tl tu f' (h :: hs)); auto.
 Qed.
 
 (** ** Similar images, and the theorem with completeness as its premise *)
@@ -535,9 +845,9 @@ Definition cert_statement (frac : zpt -> zpt -> Q) (lo hi : Q) (fams : list fami
     forall X0 X1 X2 X3, Out X0 X1 X2 X3 ->
     exists f, In f fams /\ tet_within (sign f) (Q2R lo) (Q2R hi) X0 X1 X2 X3.
 
-Theorem check_cert_statement frac lo hi tl tu fams :
-  check_cert frac lo hi tl tu fams = true -> cert_statement frac lo hi fams.
+Theorem check_cert_statement frac lo hi tl tu data :
+  check_cert frac lo hi tl tu data = true -> cert_statement frac lo hi (map fst data).
 Proof.
   intros H; pose proof (check_cert_sound _ _ _ _ _ _ H) as F; split; [exact F |].
-  intros Out Hc; apply (complete_within frac _ _ fams Out F Hc).
+  intros Out Hc; apply (complete_within frac _ _ (map fst data) Out F Hc).
 Qed.

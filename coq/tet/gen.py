@@ -22,8 +22,9 @@ written as ``Qmake p q`` from Python integers; every coordinate must be a JSON i
 ``cut`` or (uniform) ``zero`` with the right number of points.  No string of the
 certificate or of its path reaches the Coq file: the header names the SHA-256 of the
 file's bytes, computed here.  A JSON object with a repeated key is refused, and so is a
-family whose ``boxes`` subdivide a condition (the Coq checker decides every condition
-on the family's whole box; subdivided leaves are not supported yet).  Coq computes
+leaf of ``boxes`` that is not one dyadic interval ``[k, j]`` per moving vertex.  The
+leaves are transcribed as hints: Coq starts from the whole box and bisects where a
+listed leaf lies inside, so they cannot widen what is proven (``Check3.chk``).  Coq computes
 each family's box from the descriptors and the fractions itself (``Check3.seg``), the
 polynomials, the tests and the tangent bounds; gen.py computes none of them.
 
@@ -47,6 +48,7 @@ DECIMAL = re.compile(r"-?[0-9]+(?:\.[0-9]+)?", re.ASCII)
 NAME = re.compile(r"[A-Za-z][A-Za-z0-9_]*", re.ASCII)
 CONDITIONS = ("T",) + tuple(f"lo{e}" for e in range(6)) + tuple(f"up{e}" for e in range(6))
 MAX_DIGITS = 12
+MAX_DEPTH = 150          # below Check3.chk's fuel (200)
 CHUNK = 200
 
 
@@ -112,13 +114,32 @@ def family(f, n: int, uniform: bool) -> str:
     if not isinstance(verts, list) or len(verts) != 4:
         raise Refused(f"{where}: four vertices expected")
     boxes = obj(f.get("boxes", {}), f"{where}.boxes")
+    moving = sum(1 for d in verts if isinstance(d, list) and d and d[0] != "fix")
+    hints = []
     for cond, leaves in boxes.items():
         if cond not in CONDITIONS:
             raise Refused(f"{where}: unknown condition {short(cond)} in boxes")
-        raise Refused(f"{where}: condition {cond} is subdivided into leaves; the Coq "
-                      "checker decides whole boxes only")
+        if not isinstance(leaves, list) or not leaves:
+            raise Refused(f"{where}: boxes[{cond}] must be a non-empty list of leaves")
+        rows = []
+        for leaf in leaves:
+            if (not isinstance(leaf, list) or len(leaf) != moving
+                    or not all(isinstance(iv, list) and len(iv) == 2
+                               and all(type(x) is int for x in iv)
+                               and 0 <= iv[0] <= MAX_DEPTH and 0 <= iv[1] < 2 ** iv[0]
+                               for iv in leaf)):
+                raise Refused(f"{where}: boxes[{cond}] has a leaf that is not {moving} "
+                              f"dyadic intervals [k, j] (0 <= k <= {MAX_DEPTH}, 0 <= j < 2^k)")
+            rows.append("[" + "; ".join(f"({k}%nat, {j})" for k, j in leaf) + "]")
+        hints.append(f"({coq_cond(cond)}, [" + "; ".join(rows) + "])")
     ds = " ".join(descriptor(d, uniform, f"{where} vertex {k}") for k, d in enumerate(verts))
-    return f"Family ({sign}) {ds}"
+    return f"(Family ({sign}) {ds}, [" + "; ".join(hints) + "])"
+
+
+def coq_cond(cond: str) -> str:
+    if cond == "T":
+        return "CT"
+    return f"{'CLo' if cond[:2] == 'lo' else 'CUp'} {int(cond[2:])}%nat"
 
 
 def _no_duplicates(pairs):
@@ -189,13 +210,14 @@ def translate(cert: dict, name: str, digest: str, limit: int | None = None) -> s
     for c in range(0, len(rows), CHUNK):
         part = f"fams_{c // CHUNK}"
         parts.append(part)
-        out.append(f"Definition {part} : list family := [\n  "
+        out.append(f"Definition {part} : list fdata := [\n  "
                    + ";\n  ".join(rows[c:c + CHUNK]) + "].")
-    out += ["", "Definition fams : list family := " + " ++ ".join(parts) + ".", "",
-            "Lemma checked : check_cert frac lo hi tl tu fams = true.",
+    out += ["", "Definition data : list fdata := " + " ++ ".join(parts) + ".",
+            "Definition fams : list family := map fst data.", "",
+            "Lemma checked : check_cert frac lo hi tl tu data = true.",
             "Proof. vm_compute. reflexivity. Qed.", "",
             f"Theorem {name} : cert_statement frac lo hi fams.",
-            "Proof. exact (check_cert_statement frac lo hi tl tu fams checked). Qed.", "",
+            "Proof. exact (check_cert_statement frac lo hi tl tu data checked). Qed.", "",
             f"Print Assumptions {name}.", ""]
     return "\n".join(out)
 
