@@ -9,7 +9,9 @@ The default suite runs ``coq/tet/run.py`` once over small certificates cut out o
 8.5 deg surface certificate (its first families, the claim kept: a claim over fewer
 families): the cut-out must verify; tampered copies must not: the claimed minimum raised
 (lemma ``checked``: the tangent bound), a vertex moved so that the tetrahedron is flat
-(the orientation test), and a family's sign flipped.  The slow tests check the whole
+(the orientation test), and a family's sign flipped.  Two families of the 0.46 surface
+certificate whose condition ``up3`` is proven on two leaves verify; with a leaf removed,
+or with no leaves (the whole box), they fail.  The slow tests check the whole
 surface certificate and the uniform certificate it relies on.
 """
 from __future__ import annotations
@@ -29,6 +31,7 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 TET = ROOT / "coq" / "tet"
 SURFACE = ROOT / "certificates" / "tet" / "surface" / "tclamp-corner-0.455506.json"
+SUBDIVIDED = ROOT / "certificates" / "tet" / "surface" / "tclamp-corner-0.460000.json"
 UNIFORM = ROOT / "certificates" / "tet" / "drop-0.285112-0.398822.json"
 
 
@@ -105,7 +108,9 @@ def test_translation_transcribes_numbers_only():
     (lambda c: c["model"].__setitem__("beta", ["1/3", "1/0", "1/3"]), "not a rational"),
     (lambda c: c["claim"].__setitem__("t_low", 0.15), "not a rational"),
     (lambda c: c["claim"].__setitem__("transition_min_dihedral_deg", "8.5e0"), "not a decimal"),
-    (lambda c: c["families"][0].__setitem__("boxes", {"T": [[]]}), "subdivided"),
+    (lambda c: c["families"][1].__setitem__("boxes", {"T": [[]]}), "dyadic intervals"),
+    (lambda c: c["families"][1].__setitem__("boxes", {"T": [[[1, 2]]]}), "dyadic intervals"),
+    (lambda c: c["families"][1].__setitem__("boxes", {"T": []}), "non-empty list"),
     (lambda c: c["families"][0].__setitem__("boxes", {"X": []}), "unknown condition"),
     (lambda c: c.__setitem__("format", "gradedmesh-tet-surface-certificate/2"), "format"),
     (lambda c: c.__setitem__("families", []), "non-empty"),
@@ -176,14 +181,22 @@ def test_small_certificate_and_tampering(tmp_path, coq):
     raised["claim"]["transition_min_dihedral_deg"] = "9.0"
     flipped = copy.deepcopy(base)
     flipped["families"][5]["sign"] = -flipped["families"][5]["sign"]
+    leaves = load(SUBDIVIDED)
+    leaves["families"] = [f for f in leaves["families"] if f.get("boxes")][:2]
+    assert leaves["families"] and all(list(f["boxes"]) == ["up3"] for f in leaves["families"])
+    removed, whole = copy.deepcopy(leaves), copy.deepcopy(leaves)
+    removed["families"][0]["boxes"]["up3"].pop()
+    whole["families"][0]["boxes"] = {}
     paths = [write(tmp_path, f"{n}.json", c) for n, c in
-             (("small", base), ("raised", raised), ("flat", moved(base)), ("flipped", flipped))]
+             (("small", base), ("raised", raised), ("flat", moved(base)), ("flipped", flipped),
+              ("leaves", leaves), ("removed", removed), ("whole", whole))]
     rc, out = run_coq(tmp_path / "build", *paths)
     assert rc == 1, out
     lines = {p.stem: [ln for ln in out.splitlines() if str(p) in ln] for p in paths}
     assert lines["small"] and lines["small"][0].startswith("COQ VERIFIED"), out
     assert "8 families, dihedrals in [17/2, 15341/100] deg" in lines["small"][0]
-    for name in ("raised", "flat", "flipped"):
+    assert lines["leaves"] and lines["leaves"][0].startswith("COQ VERIFIED"), out
+    for name in ("raised", "flat", "flipped", "removed", "whole"):
         assert lines[name] and lines[name][0].startswith("COQ FAILED"), out
         assert "coqc rejects" in lines[name][0], out
 
