@@ -11,7 +11,7 @@ FUZZ_EXAMPLES ?= 20000
 # a module's expensive fixtures (the Coq build, the committed certificates' checks) run once.
 TEST_WORKERS ?= auto
 
-.PHONY: help prove prove-3d prove-surface prove-all check check-3d check-all coq coqchk coq-install test fuzz bench bench-fem bench-prove figures clean
+.PHONY: help prove prove-3d prove-surface prove-all check check-3d check-all coq coq-3d coqchk coq-install test fuzz bench bench-fem bench-prove figures clean
 
 help:
 	@echo "make prove    regenerate the 8 certificates of the mesher's rule and REPORT.md, then check them"
@@ -22,6 +22,7 @@ help:
 	@echo "make check-all  the same, and the 4 of the paper-long-edge model variant"
 	@echo "make check-3d re-verify the committed 3D certificates (certificates/tet/, tet/surface/) with the exact 3D checkers"
 	@echo "make coq      re-check the certificates in Coq (installs coq if missing)"
+	@echo "make coq-3d   re-check the exact step of the 8.5 deg surface certificate and its uniform certificate in Coq (COQ3D=files)"
 	@echo "make coqchk   the same, and re-check the compiled libraries with coqchk -o (COQCHK=certificate files)"
 	@echo "make test     run the test suite (installs the test extras)"
 	@echo "make fuzz     long Hypothesis run (FUZZ_EXAMPLES=$(FUZZ_EXAMPLES))"
@@ -103,6 +104,12 @@ coq-install:
 
 coq: coq-install
 	$(PYTHON) coq/run.py certificates/*.json
+
+# The 3D certificates' exact step in Coq (coq/tet/): every listed family's thirteen
+# conditions over its whole box; completeness of the list is the theorem's premise.
+COQ3D ?= certificates/tet/surface/tclamp-corner-0.455506.json certificates/tet/drop-0.285112-0.398822.json
+coq-3d: coq-install
+	nice -n 10 $(PYTHON) coq/tet/run.py $(COQ3D)
 
 # coqchk -o re-checks every library the theorem rests on (the standard library's Reals
 # too): minutes per certificate, so one by default, one at a time.
