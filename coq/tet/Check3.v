@@ -649,13 +649,17 @@ Qed.
 
 (** ** From the thirteen conditions to the angles in degrees *)
 
-(** [Tangent.tan_check] (20 digits, fast) first, else [Tangent3.tan_check3]. *)
-Definition tan_ok (th t : Q) : bool := if tan_check th t then true else tan_check3 th t.
+(** [Tangent.tan_check] (20 digits, fast) first, else, for a tangent stated to more
+    than 20 digits, [Tangent3.tan_check3]. *)
+Definition tan_ok (th t : Q) : bool :=
+  if tan_check th t then true
+  else if (10 ^ 20 <? Zpos (Qden t))%Z then tan_check3 th t else false.
 
 Lemma tan_ok_sound th t : tan_ok th t = true -> tan (Q2R th * PI / 180) <= Q2R t.
 Proof.
   unfold tan_ok; destruct (tan_check th t) eqn:E;
-    [intros _; apply tan_check_sound, E | apply tan_check3_sound].
+    [intros _; apply tan_check_sound, E |].
+  destruct (10 ^ 20 <? Zpos (Qden t))%Z; [apply tan_check3_sound | discriminate].
 Qed.
 
 Definition bounds_ok (lo hi tl tu : Q) : bool :=
