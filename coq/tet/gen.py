@@ -215,7 +215,7 @@ def translate(cert: dict, name: str, digest: str, limit: int | None = None) -> s
     out += ["", "Definition data : list fdata := " + " ++ ".join(parts) + ".",
             "Definition fams : list family := map fst data.", "",
             "Lemma checked : check_cert frac lo hi tl tu data = true.",
-            "Proof. vm_compute. reflexivity. Qed.", "",
+            "Proof. vm_cast_no_check (eq_refl true). Qed.", "",
             f"Theorem {name} : cert_statement frac lo hi fams.",
             "Proof. exact (check_cert_statement frac lo hi tl tu data checked). Qed.", "",
             f"Print Assumptions {name}.", ""]
