@@ -828,18 +828,61 @@ Proof.
   exact HD.
 Qed.
 
-(** Every tetrahedron of [Out] is in the bounds, when the families hold and the list is
+Definition sc (d : R) (p : point) : point := Pt (d * px p) (d * py p) (d * pz p).
+
+Lemma dot_sc d a b : dot (sc d a) (sc d b) = d * d * dot a b.
+Proof. unfold dot, sc; simpl; ring. Qed.
+
+Lemma isometry_orientation g d Y0 Y1 Y2 Y3 : isometry g d ->
+  orientation (g Y0) (g Y1) (g Y2) (g Y3) = d * orientation Y0 Y1 Y2 Y3.
+Proof.
+  intros [_ [L [D C]]]; unfold orientation; rewrite <- !L, C.
+  change (Pt (d * px (g (cross (vsub Y2 Y0) (vsub Y3 Y0))))
+             (d * py (g (cross (vsub Y2 Y0) (vsub Y3 Y0))))
+             (d * pz (g (cross (vsub Y2 Y0) (vsub Y3 Y0)))))
+    with (sc d (g (cross (vsub Y2 Y0) (vsub Y3 Y0)))).
+  transitivity (d * dot (g (vsub Y1 Y0)) (g (cross (vsub Y2 Y0) (vsub Y3 Y0))));
+    [unfold dot, sc; simpl; ring | rewrite D; reflexivity].
+Qed.
+
+Lemma isometry_dihedral g d Yi Yj Yk Yl : isometry g d ->
+  dihedral (g Yi) (g Yj) (g Yk) (g Yl) = dihedral Yi Yj Yk Yl.
+Proof.
+  intros Hg; pose proof Hg as [Hd [L [D C]]]; unfold dihedral, norm; rewrite <- !L, !C.
+  set (n1 := cross (vsub Yj Yi) (vsub Yk Yi)); set (n2 := cross (vsub Yj Yi) (vsub Yl Yi)).
+  change (Pt (d * px (g n1)) (d * py (g n1)) (d * pz (g n1))) with (sc d (g n1)).
+  change (Pt (d * px (g n2)) (d * py (g n2)) (d * pz (g n2))) with (sc d (g n2)).
+  assert (dd : d * d = 1) by (destruct Hd; subst; ring).
+  rewrite !dot_sc, dd, !Rmult_1_l, !D; reflexivity.
+Qed.
+
+Lemma tet_within_isometry sg lo hi g d Y0 Y1 Y2 Y3 : isometry g d ->
+  tet_within sg lo hi Y0 Y1 Y2 Y3 ->
+  tet_within (if Rle_dec 0 d then sg else (- sg)%Z) lo hi (g Y0) (g Y1) (g Y2) (g Y3).
+Proof.
+  intros Hg [HT HD]; split.
+  - rewrite (isometry_orientation g d) by exact Hg.
+    destruct Hg as [[-> | ->] _]; destruct (Rle_dec 0 _); try lra.
+    all: rewrite ?opp_IZR; try lra.
+  - rewrite !(isometry_dihedral g d) by exact Hg; exact HD.
+Qed.
+
+(** Every tetrahedron of [Out] is in the bounds (strictly oriented, of the family's sign
+    or, under a reflection, the opposite), when the families hold and the list is
     complete for [Out] (the premise, established by the Python checkers). *)
 Theorem complete_within frac lo hi fams (Out : point -> point -> point -> point -> Prop) :
   (forall f, In f fams -> family_holds frac lo hi f) -> complete frac fams Out ->
   forall X0 X1 X2 X3, Out X0 X1 X2 X3 ->
-  exists f, In f fams /\ tet_within (sign f) lo hi X0 X1 X2 X3.
+  exists f sg, In f fams /\ (sg = sign f \/ sg = (- sign f)%Z) /\
+               tet_within sg lo hi X0 X1 X2 X3.
 Proof.
   intros Hf Hc X0 X1 X2 X3 HO.
-  destruct (Hc _ _ _ _ HO) as [f [c [s [Y0 [Y1 [Y2 [Y3 [Hin [Hs [P0 [P1 [P2 [P3 [S0 [S1 [S2 S3]]]]]]]]]]]]]]]].
-  exists f; split; [exact Hin |].
-  apply (tet_within_similar _ _ _ c s Y0 Y1 Y2 Y3); try assumption.
-  apply (Hf f Hin); assumption.
+  destruct (Hc _ _ _ _ HO) as [f [g [d [c [s [Y0 [Y1 [Y2 [Y3
+    [Hin [Hg [Hs [P0 [P1 [P2 [P3 [S0 [S1 [S2 S3]]]]]]]]]]]]]]]]]]].
+  exists f, (if Rle_dec 0 d then sign f else (- sign f)%Z); split; [exact Hin |]; split.
+  - destruct (Rle_dec 0 d); [left | right]; reflexivity.
+  - apply (tet_within_similar _ _ _ c s (g Y0) (g Y1) (g Y2) (g Y3)); try assumption.
+    apply tet_within_isometry; [exact Hg |]; apply (Hf f Hin); assumption.
 Qed.
 
 (** The statement of a certificate's theorem. *)
@@ -847,7 +890,8 @@ Definition cert_statement (frac : zpt -> zpt -> Q) (lo hi : Q) (fams : list fami
   (forall f, In f fams -> family_holds frac (Q2R lo) (Q2R hi) f) /\
   forall Out : point -> point -> point -> point -> Prop, complete frac fams Out ->
     forall X0 X1 X2 X3, Out X0 X1 X2 X3 ->
-    exists f, In f fams /\ tet_within (sign f) (Q2R lo) (Q2R hi) X0 X1 X2 X3.
+    exists f sg, In f fams /\ (sg = sign f \/ sg = (- sign f)%Z) /\
+                 tet_within sg (Q2R lo) (Q2R hi) X0 X1 X2 X3.
 
 Theorem check_cert_statement frac lo hi tl tu data :
   check_cert frac lo hi tl tu data = true -> cert_statement frac lo hi (map fst data).

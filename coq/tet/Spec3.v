@@ -111,19 +111,28 @@ Definition surface_frac (b_axis b_face b_body : Q) (u v : zpt) : Q :=
 (** ** Completeness: a premise, not proven here
 
     [complete frac fams Out]: every tetrahedron of [Out] (the outputs of the mesher's
-    model, for instance every output of a transition template) is, after a translation
-    and a positive scaling, an instance of a listed family, its vertices in the family's
-    order.  The Python checkers establish this by their own enumeration
+    model, for instance every output of a transition template) is the image of an
+    instance of a listed family, its vertices in the family's order, under an isometry
+    [g] (a linear map keeping dot products, with cross products kept up to its
+    determinant [d = ±1]: the lattice's rotations and reflections), a positive scaling
+    and a translation.  The Python checkers establish this by their own enumerations
     (certificates/check_tet.py, certificates/check_tet_surface.py); in Coq it is a
     hypothesis of the theorem. *)
+Definition isometry (g : point -> point) (d : R) : Prop :=
+  (d = 1 \/ d = -1) /\
+  (forall a b, g (vsub a b) = vsub (g a) (g b)) /\
+  (forall a b, dot (g a) (g b) = dot a b) /\
+  (forall a b, cross (g a) (g b) =
+               Pt (d * px (g (cross a b))) (d * py (g (cross a b))) (d * pz (g (cross a b)))).
+
 Definition similar_image (c : point) (s : R) (Y X : point) : Prop :=
   X = Pt (px c + s * px Y) (py c + s * py Y) (pz c + s * pz Y).
 
 Definition complete (frac : zpt -> zpt -> Q) (fams : list family)
     (Out : point -> point -> point -> point -> Prop) : Prop :=
   forall X0 X1 X2 X3, Out X0 X1 X2 X3 ->
-    exists f c s Y0 Y1 Y2 Y3, In f fams /\ 0 < s /\
+    exists f g d c s Y0 Y1 Y2 Y3, In f fams /\ isometry g d /\ 0 < s /\
       position frac (d0 f) Y0 /\ position frac (d1 f) Y1 /\
       position frac (d2 f) Y2 /\ position frac (d3 f) Y3 /\
-      similar_image c s Y0 X0 /\ similar_image c s Y1 X1 /\
-      similar_image c s Y2 X2 /\ similar_image c s Y3 X3.
+      similar_image c s (g Y0) X0 /\ similar_image c s (g Y1) X1 /\
+      similar_image c s (g Y2) X2 /\ similar_image c s (g Y3) X3.
