@@ -18,9 +18,12 @@ import mesher
 from mesher.cli import main
 from mesher.core.errors import MeshError
 
-# A mesh run whose .msh writer writes half a file, says so on stdout, and hangs.
+# A mesh run whose .msh writer writes half a file, says so on stdout, and hangs.  Ctrl-C
+# reaches a program started from a terminal; one started in the background by a
+# non-interactive shell inherits SIGINT ignored, so the run restores the terminal's default.
 SLOW_WRITER = textwrap.dedent("""
-    import sys, time
+    import signal, sys, time
+    signal.signal(signal.SIGINT, signal.default_int_handler)
     import mesher.tri.io as io
 
     def slow(path, *args):
