@@ -142,14 +142,18 @@ Definition taylor_n : nat := 2.
 Definition round_up (x : Q) : Q :=
   Qmake ((Qnum x * Zpos (2 ^ 64) + Zpos (Qden x) - 1) / Zpos (Qden x))%Z (2 ^ 64).
 
-(** The check: [0 < theta], [theta pi_hi / 180 <= x <= 3/2 < PI / 2], [0 < C] and
-    [S <= t C], with [S] and [C] the Taylor bounds at [x]. *)
-Definition tan_check_n (n : nat) (theta t : Q) : bool :=
-  let x := round_up (theta * pi_hi / 180) in
+(** The check: [0 < theta], [theta pi_q / 180 <= x <= 3/2 < PI / 2], [0 < C] and
+    [S <= t C], with [S] and [C] the Taylor bounds at [x], for any rational [pi_q >= PI]
+    and any rounding [round] (its result is tested to be above [theta pi_q / 180]). *)
+Definition tan_check_gen (pi_q : Q) (round : Q -> Q) (n : nat) (theta t : Q) : bool :=
+  let x := round (theta * pi_q / 180)%Q in
   let S := qsum (qsin_term x) (2 * (n + 1)) in
   let C := qsum (qcos_term x) (2 * n + 1) in
-  negb (Qle_bool theta 0) && Qle_bool (theta * pi_hi / 180) x && Qle_bool x (3 # 2)
+  negb (Qle_bool theta 0) && Qle_bool (theta * pi_q / 180) x && Qle_bool x (3 # 2)
   && negb (Qle_bool C 0) && Qle_bool S (t * C).
+
+(** The check with [pi_hi] and [round_up]. *)
+Definition tan_check_n (n : nat) (theta t : Q) : bool := tan_check_gen pi_hi round_up n theta t.
 
 Lemma qlt_true a b : negb (Qle_bool b a) = true -> Q2R a < Q2R b.
 Proof.
@@ -160,10 +164,11 @@ Qed.
 Lemma qle_true a b : Qle_bool a b = true -> Q2R a <= Q2R b.
 Proof. intro H; apply Qle_Rle, Qle_bool_iff, H. Qed.
 
-Theorem tan_check_n_sound n theta t :
-  tan_check_n n theta t = true -> tan (Q2R theta * PI / 180) <= Q2R t.
+Theorem tan_check_gen_sound pi_q round n theta t :
+  PI <= Q2R pi_q -> tan_check_gen pi_q round n theta t = true ->
+  tan (Q2R theta * PI / 180) <= Q2R t.
 Proof.
-  unfold tan_check_n; set (x := round_up (theta * pi_hi / 180)).
+  intro Hpi; unfold tan_check_gen; set (x := round (theta * pi_q / 180)%Q).
   rewrite !andb_true_iff; intros [[[[H0 Hup] Hx] HC] HS].
   apply qlt_true in H0; apply qle_true in Hup; apply qle_true in Hx; apply qlt_true in HC;
     apply qle_true in HS.
@@ -173,14 +178,14 @@ Proof.
   fold (cos_approx (Q2R x) (2 * n + 1)) in HC, HS.
   replace (Q2R 0) with 0 in H0, HC by (unfold Q2R; simpl; field).
   replace (Q2R (3 # 2)) with (3 / 2) in Hx by (unfold Q2R; simpl; field).
-  assert (Ex : Q2R theta * Q2R pi_hi / 180 <= Q2R x).
+  assert (Ex : Q2R theta * Q2R pi_q / 180 <= Q2R x).
   { rewrite Q2R_div, Q2R_mult in Hup by (unfold Qeq; simpl; discriminate).
     replace (Q2R 180) with 180 in Hup by (unfold Q2R; simpl; field); exact Hup. }
-  pose proof PI_le_pi_hi as Hpi; pose proof PI_RGT_0 as Hpi0; pose proof PI2_3_2 as Hpi2.
+  pose proof PI_RGT_0 as Hpi0; pose proof PI2_3_2 as Hpi2.
   set (y := Q2R theta * PI / 180).
   assert (Hy0 : 0 <= y) by (unfold y; apply Rmult_le_pos; [apply Rmult_le_pos |]; lra).
   assert (Hyx : y <= Q2R x).
-  { assert (y <= Q2R theta * Q2R pi_hi / 180); [| lra].
+  { assert (y <= Q2R theta * Q2R pi_q / 180); [| lra].
     unfold y, Rdiv; apply Rmult_le_compat_r; [lra |]; apply Rmult_le_compat_l; lra. }
   assert (Hx0 : 0 <= Q2R x) by lra.
   destruct (sin_bound (Q2R x) n Hx0 ltac:(lra)) as [_ Hs].
@@ -199,6 +204,10 @@ Proof.
     assert (0 <= Q2R t) by (apply (Rmult_le_reg_r C); [lra | nra]).
     nra.
 Qed.
+
+Theorem tan_check_n_sound n theta t :
+  tan_check_n n theta t = true -> tan (Q2R theta * PI / 180) <= Q2R t.
+Proof. apply tan_check_gen_sound, PI_le_pi_hi. Qed.
 
 Definition tan_check (theta t : Q) : bool := tan_check_n taylor_n theta t.
 
