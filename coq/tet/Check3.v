@@ -30,6 +30,8 @@ Definition qform2 (t : Q) (P DD : pol) : pol :=
   psub (pmul (pc (Zpos (Qden t) * Zpos (Qden t))) P) (pmul (pc (Qnum t * Qnum t)) DD).
 Definition qform (t : Q) (T E D : pol) : pol := qform2 t (pmul (pmul T T) E) (pmul D D).
 
+(** Its disjunctions are [if]s, not [orb]: Coq's VM evaluates both arguments of a
+    function, and the second is the costly one. *)
 Definition decide (sg : Z) (tl tu : Q) (E : four (zpt * zpt)) (c : cond) : bool :=
   let h := forms E in
   let T := tform h in
@@ -37,10 +39,10 @@ Definition decide (sg : Z) (tl tu : Q) (E : four (zpt * zpt)) (c : cond) : bool 
   | CT => pnonneg (psub (pmul (pc sg) T) (wprod h))
   | CLo e => let '(i, j, k, l) := edge e in
       let D := dotP (nform h i j k) (nform h i j l) in
-      pnonneg (popp D) || pnonneg (qform tl T (dotP (eform h i j) (eform h i j)) D)
+      if pnonneg (popp D) then true else pnonneg (qform tl T (dotP (eform h i j) (eform h i j)) D)
   | CUp e => let '(i, j, k, l) := edge e in
       let D := dotP (nform h i j k) (nform h i j l) in
-      pnonneg D || pnonneg (qform tu T (dotP (eform h i j) (eform h i j)) D)
+      if pnonneg D then true else pnonneg (qform tu T (dotP (eform h i j) (eform h i j)) D)
   end.
 
 (** The same decisions, all thirteen at once, each product computed once and only
@@ -406,27 +408,10 @@ Definition box_segs (Q4 : four (qpt * qpt)) (b : four dyad) : four (qpt * qpt) :
       (sub_seg e0 (pick b 0), sub_seg e1 (pick b 1), sub_seg e2 (pick b 2), sub_seg e3 (pick b 3))
   end.
 
-(** [decide] with its disjunctions evaluated lazily (the same function). *)
-Definition decide_lazy (sg : Z) (tl tu : Q) (E : four (zpt * zpt)) (c : cond) : bool :=
-  let h := forms E in
-  let T := tform h in
-  match c with
-  | CT => pnonneg (psub (pmul (pc sg) T) (wprod h))
-  | CLo e => let '(i, j, k, l) := edge e in
-      let D := dotP (nform h i j k) (nform h i j l) in
-      if pnonneg (popp D) then true else pnonneg (qform tl T (dotP (eform h i j) (eform h i j)) D)
-  | CUp e => let '(i, j, k, l) := edge e in
-      let D := dotP (nform h i j k) (nform h i j l) in
-      if pnonneg D then true else pnonneg (qform tu T (dotP (eform h i j) (eform h i j)) D)
-  end.
-
-Lemma decide_lazy_eq sg tl tu E c : decide_lazy sg tl tu E c = decide sg tl tu E c.
-Proof. destruct c; [reflexivity | |]; unfold decide_lazy, decide; destruct (edge _) as [[[? ?] ?] ?]; reflexivity. Qed.
-
 Definition decide_box (sg : Z) (tl tu : Q) (Q4 : four (qpt * qpt)) (c : cond) (b : four dyad) : bool :=
   let Q' := box_segs Q4 b in
   let S := scale_of Q' in
-  if (0 <? S)%Z then if divides_all S Q' then decide_lazy sg tl tu (int_ends S Q') c else false
+  if (0 <? S)%Z then if divides_all S Q' then decide sg tl tu (int_ends S Q') c else false
   else false.
 
 Fixpoint chk (fuel : nat) (mv : four bool) (hints : list (four dyad)) (sg : Z) (tl tu : Q)
@@ -543,7 +528,7 @@ Proof.
   intros Hf Hb; unfold decide_box.
   destruct (0 <? scale_of (box_segs Q4 b))%Z eqn:HS; [| discriminate].
   destruct (divides_all _ _) eqn:Hdiv; [| discriminate].
-  rewrite decide_lazy_eq; intros Hd; apply Z.ltb_lt in HS.
+  intros Hd; apply Z.ltb_lt in HS.
   set (loc n := if pick mv n then (pick u n - Q2R (dlo (pick b n))) /
                                   (Q2R (dhi (pick b n)) - Q2R (dlo (pick b n))) else 0).
   set (v := (loc 0%nat, loc 1%nat, loc 2%nat, loc 3%nat)).
