@@ -101,16 +101,19 @@ Proof.
   reflexivity.
 Qed.
 
-Lemma PI_le_pi_hi : PI <= Q2R pi_hi.
+(** Any rational above [4] times Machin's sum of [2 n] terms bounds [PI] from above. *)
+Lemma PI_le_machin n q : Qle_bool (4 * qsum qmachin (2 * n)) q = true -> PI <= Q2R q.
 Proof.
-  destruct (PI_2_3_7_ineq 15) as [_ H].
+  intro E; apply Qle_bool_iff, Qle_Rle in E.
+  destruct (PI_2_3_7_ineq n) as [_ H].
   rewrite <- (qsum_R qmachin _ _ qmachin_R) in H.
-  assert (E : (4 * qsum qmachin (2 * 15) <= pi_hi)%Q)
-    by (apply Qle_bool_iff; vm_compute; reflexivity).
-  apply Qle_Rle in E; rewrite Q2R_mult in E.
+  rewrite Q2R_mult in E.
   replace (Q2R 4) with 4 in E by (unfold Q2R; simpl; field).
   lra.
 Qed.
+
+Lemma PI_le_pi_hi : PI <= Q2R pi_hi.
+Proof. apply (PI_le_machin 15); vm_compute; reflexivity. Qed.
 
 (** ** The Taylor bounds at a rational *)
 

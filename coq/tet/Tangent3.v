@@ -14,15 +14,7 @@ Definition pi_hi3 : Q :=
   314159265358979323846264338327950288419717 # 100000000000000000000000000000000000000000.
 
 Lemma PI_le_pi_hi3 : PI <= Q2R pi_hi3.
-Proof.
-  destruct (PI_2_3_7_ineq 24) as [_ H].
-  rewrite <- (qsum_R qmachin _ _ qmachin_R) in H.
-  assert (E : (4 * qsum qmachin (2 * 24) <= pi_hi3)%Q)
-    by (apply Qle_bool_iff; vm_compute; reflexivity).
-  apply Qle_Rle in E; rewrite Q2R_mult in E.
-  replace (Q2R 4) with 4 in E by (unfold Q2R; simpl; field).
-  lra.
-Qed.
+Proof. apply (PI_le_machin 24); vm_compute; reflexivity. Qed.
 
 Definition taylor3_n : nat := 6.
 
